@@ -1,0 +1,7 @@
+file(GLOB PIPS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pips_bench ${PIPS_BENCH_SOURCES})
+target_link_libraries(pips_bench PRIVATE pips_scene benchmark::benchmark benchmark::benchmark_main)
+if(embree_FOUND)
+  target_link_libraries(pips_bench PRIVATE embree)
+  target_compile_definitions(pips_bench PRIVATE PIPS_HAVE_EMBREE=1)
+endif()

@@ -1,0 +1,3 @@
+file(GLOB_RECURSE PIPS_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(pips_scene STATIC ${PIPS_SCENE_SOURCES})
+target_link_libraries(pips_scene PUBLIC pips_core)

@@ -1,0 +1,103 @@
+// core/geometry/triangle.h: the watertight test on shared edges and vertices, packets vs scalar.
+
+#include <cmath>
+#include <random>
+
+#include "core/geometry/triangle.h"
+#include "tests/support/widths.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+using pips::test::PacketWidths;
+
+TEST_CASE("a ray through the middle of a triangle reports t and barycentrics",
+          "[geometry][triangle]") {
+    const Vec3 v0{0, 0, 0}, v1{1, 0, 0}, v2{0, 1, 0};
+    const Ray ray{{0.25f, 0.25f, 2.0f}, {0, 0, -1}, 0.0f, kInf};
+    const auto h = intersect_triangle<1>(TriangleRay<1>(ray), true, v0, v1, v2);
+    REQUIRE(h.hit);
+    CHECK(h.t == Approx(2.0f));
+    CHECK(h.u == Approx(0.25f));
+    CHECK(h.v == Approx(0.25f));
+    // Back face: hit too (no culling), same distance.
+    const Ray up{{0.25f, 0.25f, -2.0f}, {0, 0, 1}, 0.0f, kInf};
+    CHECK(intersect_triangle<1>(TriangleRay<1>(up), true, v0, v1, v2).hit);
+    // Outside, behind the origin, beyond tmax, inactive.
+    const Ray outside{{1.25f, 0.25f, 2.0f}, {0, 0, -1}, 0.0f, kInf};
+    CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(outside), true, v0, v1, v2).hit);
+    const Ray away{{0.25f, 0.25f, 2.0f}, {0, 0, 1}, 0.0f, kInf};
+    CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(away), true, v0, v1, v2).hit);
+    const Ray short_ray{{0.25f, 0.25f, 2.0f}, {0, 0, -1}, 0.0f, 1.5f};
+    CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(short_ray), true, v0, v1, v2).hit);
+    CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(ray), false, v0, v1, v2).hit);
+}
+
+TEST_CASE("rays through a shared edge or vertex never slip between triangles",
+          "[geometry][triangle]") {
+    // A fan of triangles around a vertex at magnitudes up to 1e5; rays aimed exactly at the shared
+    // edges (and the shared vertex) must hit at least one triangle of the fan.
+    std::mt19937 rng(81);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (float scale : {1e-3f, 1.0f, 1e3f, 1e5f}) {
+        const Vec3 c{u(rng) * scale, u(rng) * scale, u(rng) * scale};
+        constexpr int kFan = 7;
+        Vec3 rim[kFan];
+        for (int i = 0; i < kFan; ++i) {
+            const float a = 6.2831853f * float(i) / kFan;
+            rim[i] = c + Vec3{std::cos(a), std::sin(a), 0.3f * u(rng)} * scale;
+        }
+        int misses = 0;
+        for (int k = 0; k < 2000; ++k) {
+            const int i = k % kFan;
+            // A point on edge (c, rim[i]), or c itself.
+            const float s = (k % 13 == 0) ? 0.0f : (u(rng) + 1.0f) * 0.5f;
+            const Vec3 target = c + (rim[i] - c) * s;
+            const Vec3 org = target + Vec3{u(rng) * 0.3f, u(rng) * 0.3f, 1.0f} * (3.0f * scale);
+            const Ray ray{org, target - org, 0.0f, kInf};
+            const TriangleRay<1> tr(ray);
+            bool hit = false;
+            for (int j = 0; j < kFan; ++j)
+                hit |= intersect_triangle<1>(tr, true, c, rim[j], rim[(j + 1) % kFan]).hit;
+            misses += hit ? 0 : 1;
+        }
+        INFO("scale " << scale);
+        CHECK(misses == 0);
+    }
+}
+
+TEMPLATE_LIST_TEST_CASE("packet triangle hits equal scalar hits lane by lane",
+                        "[geometry][triangle]", PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(82);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    alignas(64) float o[3][16], d[3][16];
+    for (int round = 0; round < 300; ++round) {
+        const Vec3 v0{u(rng), u(rng), u(rng)}, v1{u(rng), u(rng), u(rng)},
+            v2{u(rng), u(rng), u(rng)};
+        for (int l = 0; l < K; ++l) {
+            for (int k = 0; k < 3; ++k) {
+                o[k][l] = u(rng) * 3.0f;
+                // Every dominant axis and sign, and exact zeros in some components.
+                d[k][l] = (l + k + round) % 5 == 0 ? 0.0f : u(rng);
+            }
+            if (d[0][l] == 0 && d[1][l] == 0 && d[2][l] == 0) d[2][l] = -1.0f;
+        }
+        RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
+                     {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
+                     vfloat<K>(0.0f),
+                     vfloat<K>(kInf)};
+        const vbool<K> active = first_lanes<K>(K - round % 3);
+        const auto h = intersect_triangle<K>(TriangleRay<K>(rays), active, v0, v1, v2);
+        for (int l = 0; l < K; ++l) {
+            const Ray r{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const auto s = intersect_triangle<1>(TriangleRay<1>(r), lane(active, l), v0, v1, v2);
+            REQUIRE(lane(h.hit, l) == s.hit);
+            if (s.hit) {
+                CHECK(lane(h.t, l) == s.t);
+                CHECK(lane(h.u, l) == s.u);
+                CHECK(lane(h.v, l) == s.v);
+            }
+        }
+    }
+}
