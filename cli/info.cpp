@@ -16,10 +16,12 @@ Run add_info(CLI::App& app) {
     return [scene_name] {
         const std::string name = scene_name->empty() ? scene::builtin_names().front() : *scene_name;
         const World w = scene::builtin_scene(name);
-        const AABB b = w.bounds();
+        const AABB b = w.geometry.bounds();
         std::printf("scene      %s\n", w.name.c_str());
-        std::printf("triangles  %zu\n", w.triangles.size());
-        std::printf("spheres    %zu\n", w.spheres.size());
+        std::printf("triangles  %zu\n", w.triangle_material.size());
+        std::printf("spheres    %zu\n", w.sphere_material.size());
+        std::printf("cylinders  %zu\n", w.cylinder_material.size());
+        std::printf("boxes      %zu\n", w.box_material.size());
         std::printf("materials  %zu\n", w.materials.size());
         std::printf("lights     %zu point\n", w.lights.size());
         std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x,

@@ -14,7 +14,7 @@
 #include "cli/output_paths.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
-#include "core/render/plain_tracer.h"
+#include "core/render/whitted.h"
 #include "scene/builtin.h"
 
 namespace pips::cli {
@@ -48,7 +48,7 @@ int run_render(const RenderOptions& o) {
     }
     const World world = scene::builtin_scene(name);
 
-    PlainSettings settings;
+    WhittedSettings settings;
     settings.width = o.width;
     settings.height = o.height;
     settings.samples_per_side = int(std::lround(std::sqrt(double(o.spp))));
@@ -62,7 +62,7 @@ int run_render(const RenderOptions& o) {
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
 
     RenderStats stats;
-    const Image image = render_plain(world, settings, &stats);
+    const Image image = render_whitted(world, settings, &stats);
     for (const std::string& path : outputs) {
         write_image(image, path);
         std::cout << path << "\n";
@@ -116,7 +116,7 @@ Run add_render(CLI::App& app) {
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     cmd->add_option("--aov", o->aovs, "Extra EXR channel: depth, normal (repeatable)")
-        ->check(CLI::IsMember(plain_aov_names()));
+        ->check(CLI::IsMember(whitted_aov_names()));
     cmd->add_flag("--list", o->list, "List the built-in scenes and exit");
     cmd->add_flag("-q,--quiet", o->quiet, "No statistics line on stderr");
     return [o] { return run_render(*o); };

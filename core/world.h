@@ -1,36 +1,21 @@
 #pragma once
-// World: what the tracer reads. Immutable once built, shared by all render threads.
-//
-// This first World holds world-space spheres and triangles traced by a plain loop; the geometry
-// core (SoA primitive arrays and the SAH BVH) replaces that loop without changing the renderer's
-// view of hits.
+// World: what the renderer reads. Immutable once built, shared by all render threads.
 
 #include <string>
 #include <vector>
 
-#include "core/math/aabb.h"
+#include "core/geometry/geometry.h"
 #include "core/render/camera.h"
 
 namespace pips {
 
-/// Inventor's Material fields that the plain renderer shades with (defaults are Inventor's).
+/// Inventor's Material fields that the renderer shades with (defaults are Inventor's).
 struct Material {
     Vec3 ambient{0.2f, 0.2f, 0.2f};
     Vec3 diffuse{0.8f, 0.8f, 0.8f};
     Vec3 specular{0, 0, 0}; ///< also weights the mirror reflection, as in the seed tracer
     Vec3 emissive{0, 0, 0};
     float shininess = 0.2f; ///< Inventor's 0..1; the Phong exponent is 128 * shininess
-};
-
-struct Sphere {
-    Vec3 centre;
-    float radius;
-    int material;
-};
-
-struct Triangle {
-    Vec3 v0, v1, v2;
-    int material;
 };
 
 struct PointLight {
@@ -40,23 +25,42 @@ struct PointLight {
 
 struct World {
     std::string name;
+    Geometry geometry;
     std::vector<Material> materials;
-    std::vector<Sphere> spheres;
-    std::vector<Triangle> triangles;
+    /// Material of each primitive, by kind and input index (as Hit::kind and Hit::prim).
+    std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
     std::vector<PointLight> lights;
     Vec3 ambient_light{1, 1, 1}; ///< scales every material's ambient term
     Vec3 background{0, 0, 0};
     Camera camera;
 
-    AABB bounds() const {
-        AABB b;
-        for (const Sphere& s : spheres) {
-            b.extend(s.centre - Vec3{s.radius, s.radius, s.radius});
-            b.extend(s.centre + Vec3{s.radius, s.radius, s.radius});
+    int material_of(const Hit& h) const {
+        switch (PrimKind(h.kind)) {
+        case PrimKind::triangle:
+            return triangle_material[std::size_t(h.prim)];
+        case PrimKind::sphere:
+            return sphere_material[std::size_t(h.prim)];
+        case PrimKind::cylinder:
+            return cylinder_material[std::size_t(h.prim)];
+        default:
+            return box_material[std::size_t(h.prim)];
         }
-        for (const Triangle& t : triangles) b.extend(t.v0).extend(t.v1).extend(t.v2);
-        return b;
     }
 };
+
+/// A World from its primitives (with per-primitive materials) and the rest of the scene: builds
+/// the BVH. Materials indices must be valid (checked: pips::Error otherwise).
+struct WorldInput {
+    std::string name;
+    GeometryInput geometry;
+    std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
+    std::vector<Material> materials;
+    std::vector<PointLight> lights;
+    Vec3 ambient_light{1, 1, 1};
+    Vec3 background{0, 0, 0};
+    Camera camera;
+};
+World build_world(WorldInput input, const bvh::Config& config = {},
+                  bvh::BuildReport* report = nullptr);
 
 } // namespace pips

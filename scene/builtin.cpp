@@ -7,12 +7,19 @@ namespace pips::scene {
 namespace {
 
 /// Adds the quad a, b, c, d (counter-clockwise seen from its front) as two triangles.
-void add_quad(World& w, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int material) {
-    w.triangles.push_back({a, b, c, material});
-    w.triangles.push_back({a, c, d, material});
+void add_quad(WorldInput& w, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+              int material) {
+    w.geometry.triangles.push_back({a, b, c});
+    w.geometry.triangles.push_back({a, c, d});
+    w.triangle_material.insert(w.triangle_material.end(), 2, material);
 }
 
-int add_material(World& w, const Material& m) {
+void add_sphere(WorldInput& w, const Vec3& centre, float radius, int material) {
+    w.geometry.spheres.push_back({Affine::translate(centre), radius});
+    w.sphere_material.push_back(material);
+}
+
+int add_material(WorldInput& w, const Material& m) {
     w.materials.push_back(m);
     return int(w.materials.size()) - 1;
 }
@@ -27,7 +34,7 @@ Material matte(const Vec3& colour) {
 /// A few spheres on a checkered triangle floor under two point lights: small, fast, and it
 /// shows shadows, a mirror, specular highlights and shared triangle edges at a glance.
 World test_scene() {
-    World w;
+    WorldInput w;
     w.name = "test";
     const int light_tile = add_material(w, matte({0.75f, 0.75f, 0.72f}));
     const int dark_tile = add_material(w, matte({0.12f, 0.14f, 0.18f}));
@@ -54,17 +61,17 @@ World test_scene() {
                      (i + j) % 2 ? light_tile : dark_tile);
         }
     }
-    w.spheres.push_back({{-1.3f, 1.0f, 0.0f}, 1.0f, mirror_id});
-    w.spheres.push_back({{1.0f, 0.7f, 0.6f}, 0.7f, red_id});
-    w.spheres.push_back({{0.2f, 0.35f, 1.9f}, 0.35f, blue_id});
-    w.spheres.push_back({{2.2f, 0.45f, -1.2f}, 0.45f, gold_id});
+    add_sphere(w, {-1.3f, 1.0f, 0.0f}, 1.0f, mirror_id);
+    add_sphere(w, {1.0f, 0.7f, 0.6f}, 0.7f, red_id);
+    add_sphere(w, {0.2f, 0.35f, 1.9f}, 0.35f, blue_id);
+    add_sphere(w, {2.2f, 0.45f, -1.2f}, 0.45f, gold_id);
 
     w.lights.push_back({{4.0f, 6.0f, 4.0f}, {0.75f, 0.72f, 0.68f}});
     w.lights.push_back({{-5.0f, 4.0f, 2.0f}, {0.25f, 0.28f, 0.35f}});
     w.ambient_light = {1, 1, 1};
     w.background = {0.55f, 0.65f, 0.8f};
     w.camera = Camera::look_at({0.5f, 2.6f, 6.5f}, {0.2f, 0.6f, 0.0f}, {0, 1, 0}, 0.785398f);
-    return w;
+    return build_world(std::move(w));
 }
 
 } // namespace

@@ -46,7 +46,12 @@ template <class A>
 inline xsimd::batch<std::int32_t, A> select(const xsimd::batch_bool<float, A>& m,
                                             const xsimd::batch<std::int32_t, A>& a,
                                             const xsimd::batch<std::int32_t, A>& b) {
-    return xsimd::select(xsimd::bool_cast(m), a, b);
+    // xsimd 8.1's AVX-512BW integer select does not compile without optimisation (its switch
+    // instantiates the 8- and 16-bit blends, which GCC defines as casting macros at -O0).
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>)
+        return _mm512_mask_blend_epi32(__mmask16(m), b, a);
+    else
+        return xsimd::select(xsimd::bool_cast(m), a, b);
 }
 template <class A>
 inline xsimd::batch_bool<float, A> select(const xsimd::batch_bool<float, A>& m,
@@ -66,6 +71,15 @@ inline bool all(const xsimd::batch_bool<float, A>& m) {
 template <class A>
 inline bool none(const xsimd::batch_bool<float, A>& m) {
     return !xsimd::any(m);
+}
+
+/// A mask from an integer comparison, usable to select floats (bool stays bool).
+inline bool float_mask(bool m) {
+    return m;
+}
+template <class A>
+inline xsimd::batch_bool<float, A> float_mask(const xsimd::batch_bool<std::int32_t, A>& m) {
+    return xsimd::bool_cast(m);
 }
 
 /// Bit i set where lane i of m is set. xsimd 8.1 has no batch_bool::mask(): this wraps the one

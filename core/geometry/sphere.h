@@ -1,25 +1,19 @@
 #pragma once
-// Ray/sphere: entry and exit distances of K rays through one sphere (K = 1 is the oracle).
+// Ray/sphere: entry and exit of K rays through one sphere (K = 1 is the oracle).
 
+#include "core/geometry/shape_span.h"
 #include "core/math/quadratic.h"
 #include "core/math/ray.h"
 
 namespace pips {
 
-template <int K>
-struct SphereSpan {
-    vbool<K> hit; ///< the line of the ray meets the sphere
-    vfloat<K> t0; ///< entry distance (may lie before the ray's tmin)
-    vfloat<K> t1; ///< exit distance
-};
-
-/// Both crossings of the ray's line with the sphere, so that callers can take the first one in
-/// [tmin, tmax] (closest hit) or the whole span (CSG). The discriminant is formed from the part
-/// of f = org - centre perpendicular to the ray, 4 a (r^2 - |f - (f.d / a) d|^2), which keeps its
+/// Both crossings of the ray's line with the sphere. The discriminant is formed from the part of
+/// f = org - centre perpendicular to the ray, 4 a (r^2 - |f - (f.d / a) d|^2), which keeps its
 /// precision when the sphere is small and far away (Haines et al., "Precision Improvements for
-/// Ray/Sphere Intersection", Ray Tracing Gems ch. 7).
+/// Ray/Sphere Intersection", Ray Tracing Gems ch. 7). A tangent ray touches in one point
+/// (t0 = t1). Normals are p - centre at each crossing.
 template <int K>
-inline SphereSpan<K> intersect_sphere(const RayK<K>& ray, const Vec3& centre, float radius) {
+inline ShapeSpan<K> intersect_sphere(const RayK<K>& ray, const Vec3& centre, float radius) {
     using F = vfloat<K>;
     const Vec3v<K> f = ray.org - Vec3v<K>(centre);
     const F a = dot(ray.dir, ray.dir);
@@ -29,7 +23,13 @@ inline SphereSpan<K> intersect_sphere(const RayK<K>& ray, const Vec3& centre, fl
     const F discriminant = F(4.0f) * a * (r2 - dot(perp, perp));
     const F c = dot(f, f) - r2;
     const QuadraticRoots<K> roots = solve_quadratic<K>(a, F(2.0f) * fd, c, discriminant);
-    return {roots.real, roots.t0, roots.t1};
+    ShapeSpan<K> s;
+    s.hit = roots.real & (a > F(0.0f));
+    s.t0 = roots.t0;
+    s.t1 = roots.t1;
+    s.n0 = f + ray.dir * roots.t0;
+    s.n1 = f + ray.dir * roots.t1;
+    return s;
 }
 
 } // namespace pips

@@ -39,8 +39,8 @@ struct TriangleRay {
         if constexpr (K == 1) {
             return v[k];
         } else {
-            const auto k0 = xsimd::bool_cast(k == vint<K>(0));
-            const auto k1 = xsimd::bool_cast(k == vint<K>(1));
+            const auto k0 = float_mask(k == vint<K>(0));
+            const auto k1 = float_mask(k == vint<K>(1));
             return select(k0, v.x, select(k1, v.y, v.z));
         }
     }
@@ -52,24 +52,21 @@ struct TriangleHit {
     vfloat<K> t, u, v; ///< distance and barycentrics of v1 (u) and v2 (v)
 };
 
-/// Woop, Benthin and Wald, "Watertight Ray/Triangle Intersection", JCGT 2(1) 2013: in the ray's
-/// sheared space the edge functions U, V, W decide inside/outside with consistent rounding on
-/// shared edges, so no ray slips through a mesh between two triangles; where an edge function
-/// rounds to exactly 0 it is recomputed in double, as the paper prescribes. Both faces hit.
+/// The heart of the watertight test of Woop, Benthin and Wald, "Watertight Ray/Triangle
+/// Intersection", JCGT 2(1) 2013, on K (ray, triangle) pairs: a, b, c are the vertices relative
+/// to the ray origin, already permuted to (kx, ky, kz). In the ray's sheared space the edge
+/// functions U, V, W decide inside/outside with consistent rounding on shared edges, so no ray
+/// slips through a mesh between two triangles; where an edge function rounds to exactly 0 it is
+/// recomputed in double, as the paper prescribes. Both faces are hit.
 template <int K>
-inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>& active,
-                                         const Vec3& v0, const Vec3& v1, const Vec3& v2) {
+inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const Vec3v<K>& c,
+                                     const vfloat<K>& sx, const vfloat<K>& sy, const vfloat<K>& sz,
+                                     const vfloat<K>& tmin, const vfloat<K>& tmax,
+                                     const vbool<K>& active) {
     using F = vfloat<K>;
-    const Vec3v<K> a = Vec3v<K>(v0) - r.org;
-    const Vec3v<K> b = Vec3v<K>(v1) - r.org;
-    const Vec3v<K> c = Vec3v<K>(v2) - r.org;
-    auto comp = [&](const Vec3v<K>& p, const vint<K>& k) {
-        return TriangleRay<K>::component(p, k);
-    };
-    const F az = comp(a, r.kz), bz = comp(b, r.kz), cz = comp(c, r.kz);
-    const F ax = fma(-r.sx, az, comp(a, r.kx)), ay = fma(-r.sy, az, comp(a, r.ky));
-    const F bx = fma(-r.sx, bz, comp(b, r.kx)), by = fma(-r.sy, bz, comp(b, r.ky));
-    const F cx = fma(-r.sx, cz, comp(c, r.kx)), cy = fma(-r.sy, cz, comp(c, r.ky));
+    const F ax = fma(-sx, a.z, a.x), ay = fma(-sy, a.z, a.y);
+    const F bx = fma(-sx, b.z, b.x), by = fma(-sy, b.z, b.y);
+    const F cx = fma(-sx, c.z, c.x), cy = fma(-sy, c.z, c.y);
     F u = cx * by - cy * bx;
     F v = ax * cy - ay * cx;
     F w = bx * ay - by * ax;
@@ -93,14 +90,42 @@ inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>
     const vbool<K> some_negative = (u < zero) | (v < zero) | (w < zero);
     const vbool<K> some_positive = (u > zero) | (v > zero) | (w > zero);
     const F det = u + v + w;
-    const F t_scaled = fma(u, r.sz * az, fma(v, r.sz * bz, w * (r.sz * cz)));
+    const F t_scaled = fma(u, sz * a.z, fma(v, sz * b.z, w * (sz * c.z)));
     // Compare t against the interval without dividing: t = t_scaled / det, det of either sign.
     const F sign = copysign(F(1.0f), det);
     const F ts = t_scaled * sign, adet = abs(det);
-    const vbool<K> hit = active & !(some_negative & some_positive) & (det != zero) &
-                         (ts > r.tmin * adet) & (ts <= r.tmax * adet);
+    const vbool<K> hit = active & !(some_negative & some_positive) & (adet > zero) &
+                         (ts > tmin * adet) & (ts <= tmax * adet);
     const F inv_det = F(1.0f) / det;
     return {hit, t_scaled * inv_det, v * inv_det, w * inv_det};
+}
+
+/// K rays against one triangle.
+template <int K>
+inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>& active,
+                                         const Vec3& v0, const Vec3& v1, const Vec3& v2) {
+    auto permuted = [&](const Vec3& v) {
+        const Vec3v<K> p = Vec3v<K>(v) - r.org;
+        return Vec3v<K>{TriangleRay<K>::component(p, r.kx), TriangleRay<K>::component(p, r.ky),
+                        TriangleRay<K>::component(p, r.kz)};
+    };
+    return watertight_hit<K>(permuted(v0), permuted(v1), permuted(v2), r.sx, r.sy, r.sz, r.tmin,
+                             r.tmax, active);
+}
+
+/// One ray against K triangles given as SoA coordinates (x[i], y[i], z[i] for each vertex):
+/// the ray's permutation is a choice of arrays, not a per-lane select.
+template <int K>
+inline TriangleHit<K> intersect_triangles(const TriangleRay<1>& r, const vbool<K>& active,
+                                          const Vec3v<K>& v0, const Vec3v<K>& v1,
+                                          const Vec3v<K>& v2) {
+    auto permuted = [&](const Vec3v<K>& v) {
+        return Vec3v<K>{v[r.kx] - vfloat<K>(r.org[r.kx]), v[r.ky] - vfloat<K>(r.org[r.ky]),
+                        v[r.kz] - vfloat<K>(r.org[r.kz])};
+    };
+    return watertight_hit<K>(permuted(v0), permuted(v1), permuted(v2), vfloat<K>(r.sx),
+                             vfloat<K>(r.sy), vfloat<K>(r.sz), vfloat<K>(r.tmin), vfloat<K>(r.tmax),
+                             active);
 }
 
 } // namespace pips

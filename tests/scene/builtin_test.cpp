@@ -13,17 +13,17 @@ TEST_CASE("every built-in scene builds with geometry, lights and valid materials
         const World w = scene::builtin_scene(name);
         INFO(name);
         CHECK(w.name == name);
-        CHECK(w.triangles.size() + w.spheres.size() > 0);
+        CHECK(w.geometry.triangle_count() + w.geometry.shape_count() > 0);
         CHECK_FALSE(w.lights.empty());
         CHECK_FALSE(scene::builtin_summary(name).empty());
-        for (const Triangle& t : w.triangles)
-            CHECK((t.material >= 0 && std::size_t(t.material) < w.materials.size()));
-        for (const Sphere& s : w.spheres)
-            CHECK((s.material >= 0 && std::size_t(s.material) < w.materials.size()));
+        for (const auto* ids : {&w.triangle_material, &w.sphere_material, &w.cylinder_material,
+                                &w.box_material})
+            for (int m : *ids) CHECK((m >= 0 && std::size_t(m) < w.materials.size()));
     }
     const World test = scene::builtin_scene("test");
-    CHECK(test.triangles.size() == 200);
-    CHECK(test.spheres.size() == 4);
+    CHECK(test.geometry.triangle_count() == 200);
+    CHECK(test.geometry.shape_count() == 4);
+    CHECK(test.sphere_material.size() == 4);
 }
 
 TEST_CASE("an unknown scene name lists the known ones", "[scene]") {

@@ -1,4 +1,4 @@
-#include "core/render/plain_tracer.h"
+#include "core/render/whitted.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,8 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
-#include "core/geometry/sphere.h"
-#include "core/geometry/triangle.h"
 #include "core/math/offset.h"
 
 namespace pips {
@@ -24,44 +22,31 @@ struct Counters {
     std::uint64_t reflection = 0;
 };
 
-bool occluded(const World& world, const Ray& ray) {
-    const TriangleRay<1> tri_ray(ray);
-    for (const Triangle& t : world.triangles) {
-        if (intersect_triangle<1>(tri_ray, true, t.v0, t.v1, t.v2).hit) return true;
-    }
-    for (const Sphere& s : world.spheres) {
-        const SphereSpan<1> span = intersect_sphere<1>(ray, s.centre, s.radius);
-        if (!span.hit) continue;
-        if ((span.t0 > ray.tmin && span.t0 <= ray.tmax) ||
-            (span.t1 > ray.tmin && span.t1 <= ray.tmax))
-            return true;
-    }
-    return false;
-}
-
 Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counters& counters) {
-    const PlainHit hit = trace_plain(world, ray);
-    if (!hit.hit) return world.background;
-    const Material& m = world.materials[std::size_t(hit.material)];
+    const Hit hit = world.geometry.intersect1(ray);
+    if (hit.prim < 0) return world.background;
+    const Material& m = world.materials[std::size_t(world.material_of(hit))];
+    // The geometric normal, turned toward the viewer: both faces of a surface are lit.
+    const Vec3 n = dot(hit.ng, ray.dir) > 0.0f ? -hit.ng : hit.ng;
     const Vec3 p = ray.at(hit.t);
-    const Vec3 origin = offset_ray_origin<1>(p, hit.normal);
+    const Vec3 origin = offset_ray_origin<1>(p, n);
     const Vec3 view = normalize(-ray.dir);
     Vec3 colour = m.emissive + m.ambient * world.ambient_light;
     const float exponent = std::max(1.0f, 128.0f * m.shininess);
+    const bool specular = max_component(m.specular) > 0.0f;
     for (const PointLight& light : world.lights) {
         const Vec3 to_light = light.position - origin;
-        const float n_dot_l = dot(hit.normal, to_light);
-        if (n_dot_l <= 0.0f) continue;
+        if (dot(n, to_light) <= 0.0f) continue;
         ++counters.shadow;
-        if (occluded(world, Ray{origin, to_light, 0.0f, 1.0f})) continue;
+        if (world.geometry.occluded1(Ray{origin, to_light, 0.0f, 1.0f})) continue;
         const Vec3 l = normalize(to_light);
-        colour += m.diffuse * light.intensity * dot(hit.normal, l);
-        const float n_dot_h = dot(hit.normal, normalize(l + view));
-        if (n_dot_h > 0.0f && (m.specular.x > 0 || m.specular.y > 0 || m.specular.z > 0))
+        colour += m.diffuse * light.intensity * dot(n, l);
+        const float n_dot_h = dot(n, normalize(l + view));
+        if (specular && n_dot_h > 0.0f)
             colour += m.specular * light.intensity * std::pow(n_dot_h, exponent);
     }
     if (depth < max_depth && max_component(m.specular) > 1.0f / 256.0f) {
-        const Vec3 d = ray.dir - hit.normal * (2.0f * dot(ray.dir, hit.normal));
+        const Vec3 d = ray.dir - n * (2.0f * dot(ray.dir, n));
         ++counters.reflection;
         colour +=
             m.specular * shade(world, Ray{origin, d, 0.0f, kInf}, depth + 1, max_depth, counters);
@@ -71,36 +56,12 @@ Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counter
 
 } // namespace
 
-const std::vector<std::string>& plain_aov_names() {
+const std::vector<std::string>& whitted_aov_names() {
     static const std::vector<std::string> names = {"depth", "normal"};
     return names;
 }
 
-PlainHit trace_plain(const World& world, const Ray& ray) {
-    PlainHit best;
-    Ray r = ray;
-    const TriangleRay<1> tri_ray0(ray);
-    for (const Triangle& t : world.triangles) {
-        TriangleRay<1> tri_ray = tri_ray0;
-        tri_ray.tmax = r.tmax;
-        const TriangleHit<1> h = intersect_triangle<1>(tri_ray, true, t.v0, t.v1, t.v2);
-        if (!h.hit) continue;
-        r.tmax = h.t;
-        best = {true, h.t, normalize(cross(t.v1 - t.v0, t.v2 - t.v0)), t.material};
-    }
-    for (const Sphere& s : world.spheres) {
-        const SphereSpan<1> span = intersect_sphere<1>(r, s.centre, s.radius);
-        if (!span.hit) continue;
-        const float t = (span.t0 > r.tmin) ? span.t0 : span.t1;
-        if (!(t > r.tmin && t <= r.tmax)) continue;
-        r.tmax = t;
-        best = {true, t, normalize(r.at(t) - s.centre), s.material};
-    }
-    if (best.hit && dot(best.normal, ray.dir) > 0.0f) best.normal = -best.normal;
-    return best;
-}
-
-Image render_plain(const World& world, const PlainSettings& settings, RenderStats* stats) {
+Image render_whitted(const World& world, const WhittedSettings& settings, RenderStats* stats) {
     if (settings.width < 1 || settings.height < 1)
         throw Error("image size must be at least 1x1, got " + std::to_string(settings.width) + "x" +
                     std::to_string(settings.height));
@@ -146,12 +107,14 @@ Image render_plain(const World& world, const PlainSettings& settings, RenderStat
                     if (depth || normal[0]) {
                         const Ray centre =
                             camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
-                        const PlainHit hit = trace_plain(world, centre);
+                        const Hit hit = world.geometry.intersect1(centre);
+                        const bool found = hit.prim >= 0;
+                        const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
                         const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-                        // Depth along the view axis (camera rays have unit forward component).
-                        if (depth) depth[i] = hit.hit ? hit.t : kInf;
+                        // Camera rays have a unit forward component: t is the view-axis depth.
+                        if (depth) depth[i] = found ? hit.t : kInf;
                         for (int k = 0; k < 3 && normal[0]; ++k)
-                            normal[k][i] = hit.hit ? hit.normal[k] : 0.0f;
+                            normal[k][i] = found ? ng[k] : 0.0f;
                     }
                 }
             }

@@ -1,4 +1,4 @@
-// Whole-frame renders of the built-in test scene with the plain tracer, 1 and 2 threads.
+// Whole-frame renders of the built-in test scene with the Whitted renderer, 1 and 2 threads.
 // The render is checked before timing: bit-identical for both thread counts, and not blank.
 
 #include <cstring>
@@ -6,13 +6,13 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include "core/render/plain_tracer.h"
+#include "core/render/whitted.h"
 #include "scene/builtin.h"
 
 namespace {
 
-pips::PlainSettings bench_settings() {
-    pips::PlainSettings s;
+pips::WhittedSettings bench_settings() {
+    pips::WhittedSettings s;
     s.width = 320;
     s.height = 240;
     s.samples_per_side = 1;
@@ -24,17 +24,17 @@ bool same_image(const pips::Image& a, const pips::Image& b) {
            std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
 }
 
-void BM_plain_render(benchmark::State& state) {
+void BM_whitted_render(benchmark::State& state) {
     const int threads = int(state.range(0));
     const pips::World world = pips::scene::builtin_scene("test");
     const auto settings = bench_settings();
     pips::Image reference;
     {
         tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-        reference = pips::render_plain(world, settings);
+        reference = pips::render_whitted(world, settings);
     }
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    const pips::Image check = pips::render_plain(world, settings);
+    const pips::Image check = pips::render_whitted(world, settings);
     const float* centre = check.pixel(settings.width / 2, settings.height / 2);
     if (!same_image(reference, check) || centre[0] + centre[1] + centre[2] <= 0.0f) {
         state.SkipWithError("render differs between thread counts or is blank");
@@ -42,7 +42,7 @@ void BM_plain_render(benchmark::State& state) {
     }
     pips::RenderStats stats;
     for (auto _ : state) {
-        pips::Image image = pips::render_plain(world, settings, &stats);
+        pips::Image image = pips::render_whitted(world, settings, &stats);
         benchmark::DoNotOptimize(image.rgb.data());
     }
     const double rays = double(stats.camera_rays + stats.shadow_rays + stats.reflection_rays);
@@ -53,8 +53,8 @@ void BM_plain_render(benchmark::State& state) {
 
 } // namespace
 
-BENCHMARK(BM_plain_render)
-    ->Name("render/plain/test/threads")
+BENCHMARK(BM_whitted_render)
+    ->Name("render/whitted/test/threads")
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()

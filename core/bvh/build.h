@@ -1,0 +1,38 @@
+#pragma once
+// The binned SAH builder: primitive bounds in, a flat tree of Nodes and a primitive order out.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/bvh/build_report.h"
+#include "core/bvh/config.h"
+#include "core/bvh/node.h"
+
+namespace pips::bvh {
+
+/// One primitive as the builder sees it: its bounds, and who it is.
+struct PrimRef {
+    AABB bounds;
+    PrimKind kind;
+    std::uint32_t index; ///< in its kind's input list
+};
+
+struct Tree {
+    std::vector<Node> nodes;    ///< nodes[0] is the root (a leaf when there is one primitive)
+    std::vector<PrimRef> order; ///< primitives in leaf order; a leaf's `first` indexes this
+    int depth = 0;
+};
+
+/// Binned SAH build (Wald 2007) with a TBB task per large subtree. Leaves hold one kind of
+/// primitive and at most config.max_leaf_size of them; past depth 100 nodes are split at the
+/// median so traversal stacks stay bounded (kMaxDepth). Deterministic: the same input gives the
+/// same tree for any thread count. Primitives with empty or NaN bounds are dropped. An empty
+/// input gives an empty tree (no nodes).
+Tree build_tree(std::vector<PrimRef> refs, const Config& config);
+
+/// Expected cost of a ray through the tree in primitive tests: the SAH of the final tree.
+double sah_cost(const Tree& tree, const Config& config);
+
+inline constexpr int kMaxDepth = 128;
+
+} // namespace pips::bvh

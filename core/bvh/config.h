@@ -1,0 +1,16 @@
+#pragma once
+// The BVH builder's settings.
+
+namespace pips::bvh {
+
+/// Binned SAH build (Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies",
+/// IEEE Symposium on Interactive Ray Tracing 2007).
+struct Config {
+    int bins = 16;                 ///< SAH bins per axis per split
+    int max_leaf_size = 8;         ///< primitives a leaf may hold (one kind per leaf)
+    int min_leaf_size = 1;         ///< below this count no split is tried
+    float traversal_cost = 1.0f;   ///< cost of a node visit, in units of one primitive test
+    int parallel_threshold = 4096; ///< subtrees with more primitives are built as TBB tasks
+};
+
+} // namespace pips::bvh

@@ -1,0 +1,529 @@
+#include "core/geometry/geometry.h"
+
+#include <bit>
+#include <chrono>
+#include <cmath>
+
+#include "core/bvh/build.h"
+#include "core/geometry/box.h"
+#include "core/geometry/cylinder.h"
+#include "core/geometry/sphere.h"
+#include "core/geometry/triangle.h"
+
+namespace pips {
+
+namespace {
+
+/// Lanes of one ray's leaf test against a leaf's triangles (leaves hold at most 8 by default).
+constexpr int kLeafLanes = 8;
+/// pbrt-v4's conservative slab factor 1 + 2 gamma(3): the box test rounds (lo - org) * rdir
+/// twice, and tfar is widened by that bound so a ray never misses a box it touches.
+constexpr float kSlabRobust = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+/// Directions smaller than this are replaced by it (keeping the sign) before 1 / d, so slab
+/// distances are finite and (lo - org) * rdir is never 0 * inf.
+constexpr float kMinDirection = 1e-30f;
+
+struct ShapeData {
+    Affine world_to_object;
+    float radius = 0, height = 0;
+    Vec3 half_size{0, 0, 0};
+};
+
+} // namespace
+
+struct Geometry::Data {
+    bvh::Config config;
+    std::vector<bvh::Node> nodes;
+    AlignedVector<float> x0, y0, z0, x1, y1, z1, x2, y2, z2; // triangles in leaf order, padded
+    std::vector<std::int32_t> triangle_id;
+    std::vector<ShapeData> shapes[3]; // sphere, cylinder, box, in leaf order
+    std::vector<std::int32_t> shape_id[3];
+    AABB bounds;
+    std::size_t triangles = 0, shape_total = 0;
+    /// Packets with at most this many active lanes at a node finish the subtree one ray at a
+    /// time (measured: see docs/bvh.md).
+    int single_ray_threshold = 2;
+
+    Vec3 v0(std::size_t i) const { return {x0[i], y0[i], z0[i]}; }
+    Vec3 v1(std::size_t i) const { return {x1[i], y1[i], z1[i]}; }
+    Vec3 v2(std::size_t i) const { return {x2[i], y2[i], z2[i]}; }
+};
+
+namespace {
+
+using Data = Geometry::Data;
+
+int shape_slot(PrimKind k) {
+    return int(k) - 1;
+}
+
+float safe_direction(float d) {
+    return std::fabs(d) < kMinDirection ? std::copysign(kMinDirection, d) : d;
+}
+
+template <int K>
+Vec3v<K> safe_rcp(const Vec3v<K>& d) {
+    Vec3v<K> r;
+    for (int k = 0; k < 3; ++k) {
+        const vbool<K> small = abs(d[k]) < vfloat<K>(kMinDirection);
+        const vfloat<K> safe = select(small, copysign(vfloat<K>(kMinDirection), d[k]), d[k]);
+        r[k] = vfloat<K>(1.0f) / safe;
+    }
+    return r;
+}
+
+template <int K>
+vbool<K> box_hit(const bvh::Node& n, const Vec3v<K>& org, const Vec3v<K>& rdir,
+                 const vfloat<K>& tmin, const vfloat<K>& tmax) {
+    using F = vfloat<K>;
+    const F t0x = (F(n.lo[0]) - org.x) * rdir.x, t1x = (F(n.hi[0]) - org.x) * rdir.x;
+    const F t0y = (F(n.lo[1]) - org.y) * rdir.y, t1y = (F(n.hi[1]) - org.y) * rdir.y;
+    const F t0z = (F(n.lo[2]) - org.z) * rdir.z, t1z = (F(n.hi[2]) - org.z) * rdir.z;
+    const F near = max(max(min(t0x, t1x), min(t0y, t1y)), max(min(t0z, t1z), tmin));
+    const F far = min(min(max(t0x, t1x), max(t0y, t1y)), min(max(t0z, t1z), tmax));
+    return near <= far * F(kSlabRobust);
+}
+
+template <int K>
+vbool<K> finite_rays(const RayK<K>& r) {
+    const vfloat<K> sum = r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin;
+    const vbool<K> nonzero = (abs(r.dir.x) > vfloat<K>(0.0f)) | (abs(r.dir.y) > vfloat<K>(0.0f)) |
+                             (abs(r.dir.z) > vfloat<K>(0.0f));
+    return is_finite(sum) & nonzero & !is_nan(r.tmax);
+}
+
+/// The object-space span of shape `i` of `kind` for K rays.
+template <int K>
+ShapeSpan<K> shape_span(const Data& d, PrimKind kind, std::size_t i, const RayK<K>& ray) {
+    const ShapeData& s = d.shapes[shape_slot(kind)][i];
+    RayK<K> o;
+    o.org = transform_point<K>(s.world_to_object, ray.org);
+    o.dir = transform_vector<K>(s.world_to_object, ray.dir);
+    o.tmin = ray.tmin;
+    o.tmax = ray.tmax;
+    switch (kind) {
+    case PrimKind::sphere:
+        return intersect_sphere<K>(o, {0, 0, 0}, s.radius);
+    case PrimKind::cylinder:
+        return intersect_cylinder<K>(o, s.radius, s.height);
+    default:
+        return intersect_box<K>(o, s.half_size);
+    }
+}
+
+// ---- one ray -------------------------------------------------------------------------------
+
+/// Closest hit (or, kAny, any hit) below node `start`, with ray.tmax the current closest. Hit
+/// fields prim/kind refer to the kind arrays (leaf order) until finish_hit maps them.
+template <bool kAny>
+bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::TraversalStats* stats) {
+    const Vec3 rdir{1.0f / safe_direction(ray.dir.x), 1.0f / safe_direction(ray.dir.y),
+                    1.0f / safe_direction(ray.dir.z)};
+    TriangleRay<1> tri(ray);
+    const bool neg[3] = {ray.dir.x < 0, ray.dir.y < 0, ray.dir.z < 0};
+    std::uint32_t stack[bvh::kMaxDepth + 2];
+    int sp = 0;
+    stack[sp++] = start;
+    bool found = false;
+    while (sp > 0) {
+        const bvh::Node& n = d.nodes[stack[--sp]];
+        PIPS_STAT(stats, node_visits, 1);
+        if (!box_hit<1>(n, ray.org, rdir, ray.tmin, ray.tmax)) continue;
+        if (!n.is_leaf()) {
+            // Near child last, so it is popped first.
+            const bool right_first = neg[n.axis()];
+            stack[sp++] = right_first ? n.first : n.first + 1;
+            stack[sp++] = right_first ? n.first + 1 : n.first;
+            continue;
+        }
+        const int count = n.count();
+        PIPS_STAT(stats, prim_tests, std::uint64_t(count));
+        if (n.kind() == PrimKind::triangle) {
+            for (int j = 0; j < count; j += kLeafLanes) {
+                const std::size_t i = n.first + std::size_t(j);
+                using V = Vec3v<kLeafLanes>;
+                const V a{load_unaligned<kLeafLanes>(&d.x0[i]),
+                          load_unaligned<kLeafLanes>(&d.y0[i]),
+                          load_unaligned<kLeafLanes>(&d.z0[i])};
+                const V b{load_unaligned<kLeafLanes>(&d.x1[i]),
+                          load_unaligned<kLeafLanes>(&d.y1[i]),
+                          load_unaligned<kLeafLanes>(&d.z1[i])};
+                const V c{load_unaligned<kLeafLanes>(&d.x2[i]),
+                          load_unaligned<kLeafLanes>(&d.y2[i]),
+                          load_unaligned<kLeafLanes>(&d.z2[i])};
+                tri.tmax = ray.tmax;
+                const auto h = intersect_triangles<kLeafLanes>(
+                    tri, first_lanes<kLeafLanes>(count - j), a, b, c);
+                if (none(h.hit)) continue;
+                if constexpr (kAny) return true;
+                const float t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
+                const int l = std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
+                ray.tmax = t;
+                hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
+                hit.prim = std::int32_t(i) + l;
+                hit.kind = std::int32_t(PrimKind::triangle);
+                found = true;
+            }
+        } else {
+            for (int j = 0; j < count; ++j) {
+                const std::size_t i = n.first + std::size_t(j);
+                const ShapeSpan<1> s = shape_span<1>(d, n.kind(), i, ray);
+                float t;
+                Vec3 normal;
+                if (!first_crossing<1>(s, ray.tmin, ray.tmax, t, normal)) continue;
+                if constexpr (kAny) return true;
+                ray.tmax = t;
+                hit.t = t, hit.u = 0, hit.v = 0;
+                hit.prim = std::int32_t(i);
+                hit.kind = std::int32_t(n.kind());
+                hit.ng =
+                    transform_normal<1>(d.shapes[shape_slot(n.kind())][i].world_to_object, normal);
+                found = true;
+            }
+        }
+    }
+    return found;
+}
+
+/// Maps a hit's leaf-order index to its input index and completes its unit normal.
+void finish_hit(const Data& d, Hit& h) {
+    if (h.prim < 0) return;
+    const auto i = std::size_t(h.prim);
+    if (PrimKind(h.kind) == PrimKind::triangle) {
+        h.ng = cross(d.v1(i) - d.v0(i), d.v2(i) - d.v0(i));
+        h.prim = d.triangle_id[i];
+    } else {
+        h.prim = d.shape_id[shape_slot(PrimKind(h.kind))][i];
+    }
+    h.ng = normalize(h.ng);
+}
+
+// ---- packets -------------------------------------------------------------------------------
+
+template <int K, bool kAny>
+void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
+                     vbool<K>& occluded, bvh::TraversalStats* stats) {
+    using F = vfloat<K>;
+    const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
+    TriangleRay<K> tri(rays);
+    F tmax = rays.tmax;
+    // Children are visited in the order of the first active ray's direction: coherent packets
+    // share it.
+    const Vec3 lead = lane(rays.dir, std::countr_zero(movemask(active)));
+    const bool neg[3] = {lead.x < 0, lead.y < 0, lead.z < 0};
+    std::uint32_t stack[bvh::kMaxDepth + 2];
+    int sp = 0;
+    stack[sp++] = 0;
+    while (sp > 0) {
+        const std::uint32_t index = stack[--sp];
+        const bvh::Node& n = d.nodes[index];
+        const vbool<K> m = active & box_hit<K>(n, rays.org, rdir, rays.tmin, tmax);
+        PIPS_STAT(stats, packet_steps, 1);
+        PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
+        PIPS_STAT(stats, active_lanes, std::uint64_t(count(m)));
+        if (none(m)) continue;
+        const int lanes = count(m);
+        if (lanes <= d.single_ray_threshold) {
+            // Few rays left here: finish this subtree one ray at a time.
+            std::uint32_t bits = movemask(m);
+            alignas(64) float t_out[K], u_out[K], v_out[K], nx[K], ny[K], nz[K], tm[K];
+            alignas(64) std::int32_t prim_out[K], kind_out[K];
+            store(t_out, hit.t), store(u_out, hit.u), store(v_out, hit.v), store(tm, tmax);
+            store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
+            store(prim_out, hit.prim), store(kind_out, hit.kind);
+            std::uint32_t hit_bits = 0;
+            while (bits) {
+                const int l = std::countr_zero(bits);
+                bits &= bits - 1;
+                Ray r{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l), tm[l]};
+                Hit h;
+                h.t = t_out[l], h.u = u_out[l], h.v = v_out[l], h.prim = prim_out[l];
+                h.kind = kind_out[l], h.ng = {nx[l], ny[l], nz[l]};
+                if (traverse1<kAny>(d, r, index, h, stats)) {
+                    hit_bits |= 1u << l;
+                    t_out[l] = h.t, u_out[l] = h.u, v_out[l] = h.v, prim_out[l] = h.prim;
+                    kind_out[l] = h.kind, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
+                    tm[l] = h.t;
+                }
+            }
+            hit.t = load<K>(t_out), hit.u = load<K>(u_out), hit.v = load<K>(v_out);
+            hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
+            hit.prim = load<K>(prim_out), hit.kind = load<K>(kind_out);
+            tmax = load<K>(tm);
+            if constexpr (kAny) {
+                alignas(64) float flags[K];
+                for (int l = 0; l < K; ++l) flags[l] = (hit_bits >> l) & 1u ? 1.0f : 0.0f;
+                const vbool<K> now = load<K>(flags) == F(1.0f);
+                occluded = occluded | now;
+                active = active & !now;
+                if (none(active)) return;
+            }
+            continue;
+        }
+        if (!n.is_leaf()) {
+            const bool right_first = neg[n.axis()];
+            stack[sp++] = right_first ? n.first : n.first + 1;
+            stack[sp++] = right_first ? n.first + 1 : n.first;
+            continue;
+        }
+        const int prims = n.count();
+        PIPS_STAT(stats, prim_tests, std::uint64_t(prims) * std::uint64_t(lanes));
+        vbool<K> live = m;
+        for (int j = 0; j < prims; ++j) {
+            const std::size_t i = n.first + std::size_t(j);
+            vbool<K> got;
+            F t;
+            if (n.kind() == PrimKind::triangle) {
+                tri.tmax = tmax;
+                const TriangleHit<K> h =
+                    intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
+                got = h.hit;
+                t = h.t;
+                if constexpr (!kAny) {
+                    hit.u = select(got, h.u, hit.u);
+                    hit.v = select(got, h.v, hit.v);
+                }
+            } else {
+                RayK<K> r = rays;
+                r.tmax = tmax;
+                const ShapeSpan<K> s = shape_span<K>(d, n.kind(), i, r);
+                Vec3v<K> normal;
+                got = live & first_crossing<K>(s, rays.tmin, tmax, t, normal);
+                if constexpr (!kAny) {
+                    const Vec3v<K> ng = transform_normal<K>(
+                        d.shapes[shape_slot(n.kind())][i].world_to_object, normal);
+                    hit.ng = select(got, ng, hit.ng);
+                    hit.u = select(got, F(0.0f), hit.u);
+                    hit.v = select(got, F(0.0f), hit.v);
+                }
+            }
+            if (none(got)) continue;
+            if constexpr (kAny) {
+                occluded = occluded | got;
+                active = active & !got;
+                live = live & !got;
+                if (none(active)) return;
+            } else {
+                tmax = select(got, t, tmax);
+                hit.t = select(got, t, hit.t);
+                hit.prim = select(got, vint<K>(std::int32_t(i)), hit.prim);
+                hit.kind = select(got, vint<K>(std::int32_t(n.kind())), hit.kind);
+            }
+        }
+    }
+}
+
+template <int K>
+void finish_packet(const Data& d, HitK<K>& hit, const vbool<K>& found) {
+    alignas(64) float t[K], u[K], v[K], nx[K], ny[K], nz[K];
+    alignas(64) std::int32_t prim[K], kind[K];
+    store(t, hit.t), store(u, hit.u), store(v, hit.v);
+    store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
+    store(prim, hit.prim), store(kind, hit.kind);
+    const std::uint32_t bits = movemask(found);
+    for (int l = 0; l < K; ++l) {
+        Hit h;
+        h.t = t[l], h.u = u[l], h.v = v[l], h.kind = kind[l], h.ng = {nx[l], ny[l], nz[l]};
+        h.prim = (bits >> l) & 1u ? prim[l] : -1;
+        finish_hit(d, h);
+        prim[l] = h.prim, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
+    }
+    hit.prim = load<K>(prim);
+    hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
+}
+
+} // namespace
+
+Geometry::Geometry() : data_(std::make_unique<Data>()) {}
+Geometry::Geometry(Geometry&&) noexcept = default;
+Geometry& Geometry::operator=(Geometry&&) noexcept = default;
+Geometry::~Geometry() = default;
+
+Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
+                         bvh::BuildReport* report) {
+    const auto start = std::chrono::steady_clock::now();
+    Geometry g;
+    Data& d = *g.data_;
+    d.config = config;
+    d.config.max_leaf_size = std::clamp(config.max_leaf_size, 1, 255);
+
+    std::vector<bvh::PrimRef> refs;
+    refs.reserve(input.triangles.size() + input.spheres.size() + input.cylinders.size() +
+                 input.boxes.size());
+    auto finite = [](const Vec3& v) { return std::isfinite(v.x + v.y + v.z); };
+    for (std::size_t i = 0; i < input.triangles.size(); ++i) {
+        const TriangleInput& t = input.triangles[i];
+        // A non-finite vertex would vanish from the bounds (fmin skips NaN): drop the triangle.
+        if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2)) continue;
+        AABB b = AABB::of_point(t.v0);
+        b.extend(t.v1).extend(t.v2);
+        refs.push_back({b, PrimKind::triangle, std::uint32_t(i)});
+    }
+    auto shape_bounds = [](const Affine& m, const Vec3& half) {
+        return transform_bounds(m, AABB{-half, half});
+    };
+    for (std::size_t i = 0; i < input.spheres.size(); ++i) {
+        const float r = input.spheres[i].radius;
+        refs.push_back({shape_bounds(input.spheres[i].object_to_world, {r, r, r}), PrimKind::sphere,
+                        std::uint32_t(i)});
+    }
+    for (std::size_t i = 0; i < input.cylinders.size(); ++i) {
+        const CylinderInput& c = input.cylinders[i];
+        refs.push_back({shape_bounds(c.object_to_world, {c.radius, 0.5f * c.height, c.radius}),
+                        PrimKind::cylinder, std::uint32_t(i)});
+    }
+    for (std::size_t i = 0; i < input.boxes.size(); ++i) {
+        refs.push_back({shape_bounds(input.boxes[i].object_to_world, input.boxes[i].size * 0.5f),
+                        PrimKind::box, std::uint32_t(i)});
+    }
+
+    bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
+    // Lay the primitives out in leaf order, per kind, and point each leaf at its kind array.
+    for (bvh::Node& n : tree.nodes) {
+        if (!n.is_leaf()) continue;
+        const std::uint32_t first = n.first;
+        const PrimKind kind = n.kind();
+        if (kind == PrimKind::triangle) {
+            n.first = std::uint32_t(d.triangle_id.size());
+            for (int j = 0; j < n.count(); ++j) {
+                const std::uint32_t id = tree.order[first + std::uint32_t(j)].index;
+                const TriangleInput& t = input.triangles[id];
+                d.x0.push_back(t.v0.x), d.y0.push_back(t.v0.y), d.z0.push_back(t.v0.z);
+                d.x1.push_back(t.v1.x), d.y1.push_back(t.v1.y), d.z1.push_back(t.v1.z);
+                d.x2.push_back(t.v2.x), d.y2.push_back(t.v2.y), d.z2.push_back(t.v2.z);
+                d.triangle_id.push_back(std::int32_t(id));
+            }
+        } else {
+            const int slot = shape_slot(kind);
+            n.first = std::uint32_t(d.shapes[slot].size());
+            for (int j = 0; j < n.count(); ++j) {
+                const std::uint32_t id = tree.order[first + std::uint32_t(j)].index;
+                ShapeData s;
+                if (kind == PrimKind::sphere) {
+                    s.world_to_object = input.spheres[id].object_to_world.inverse();
+                    s.radius = input.spheres[id].radius;
+                } else if (kind == PrimKind::cylinder) {
+                    s.world_to_object = input.cylinders[id].object_to_world.inverse();
+                    s.radius = input.cylinders[id].radius;
+                    s.height = input.cylinders[id].height;
+                } else {
+                    s.world_to_object = input.boxes[id].object_to_world.inverse();
+                    s.half_size = input.boxes[id].size * 0.5f;
+                }
+                d.shapes[slot].push_back(s);
+                d.shape_id[slot].push_back(std::int32_t(id));
+            }
+        }
+    }
+    d.triangles = d.triangle_id.size();
+    d.shape_total = d.shapes[0].size() + d.shapes[1].size() + d.shapes[2].size();
+    // Padding so that a leaf's 8-lane loads stay inside the arrays (masked lanes read zeros).
+    for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
+        a->resize(a->size() + kLeafLanes, 0.0f);
+    if (!tree.nodes.empty()) d.bounds = tree.nodes[0].bounds();
+
+    if (report) {
+        report->sah_cost = bvh::sah_cost(tree, d.config);
+        report->nodes = tree.nodes.size();
+        report->leaves = 0;
+        std::size_t in_leaves = 0;
+        for (const bvh::Node& n : tree.nodes)
+            if (n.is_leaf()) ++report->leaves, in_leaves += std::size_t(n.count());
+        report->depth = tree.depth;
+        report->mean_leaf_size = report->leaves ? double(in_leaves) / double(report->leaves) : 0;
+    }
+    d.nodes = std::move(tree.nodes);
+    if (report)
+        report->build_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+    return g;
+}
+
+Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
+    Hit h;
+    h.t = ray.tmax, h.u = 0, h.v = 0, h.prim = -1, h.kind = 0, h.ng = {0, 0, 0};
+    PIPS_STAT(stats, rays, 1);
+    if (!finite_rays<1>(ray)) h.t = kInf;
+    if (data_->nodes.empty() || !finite_rays<1>(ray)) return h;
+    Ray r = ray;
+    traverse1<false>(*data_, r, 0, h, stats);
+    finish_hit(*data_, h);
+    return h;
+}
+
+bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {
+    PIPS_STAT(stats, rays, 1);
+    if (data_->nodes.empty() || !finite_rays<1>(ray)) return false;
+    Ray r = ray;
+    Hit h;
+    return traverse1<true>(*data_, r, 0, h, stats);
+}
+
+template <int K>
+HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
+                            bvh::TraversalStats* stats) const {
+    HitK<K> h;
+    const vbool<K> live = active & finite_rays<K>(rays);
+    h.t = select(live, rays.tmax, vfloat<K>(kInf)), h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
+    h.prim = vint<K>(-1), h.kind = vint<K>(0);
+    h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
+    PIPS_STAT(stats, rays, std::uint64_t(count(live)));
+    if (data_->nodes.empty() || none(live)) return h;
+    vbool<K> unused = live & !live;
+    traverse_packet<K, false>(*data_, rays, live, h, unused, stats);
+    finish_packet<K>(*data_, h, float_mask(h.prim >= vint<K>(0)) & live);
+    return h;
+}
+
+template <int K>
+vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
+                            bvh::TraversalStats* stats) const {
+    const vbool<K> live = active & finite_rays<K>(rays);
+    vbool<K> result = live & !live;
+    PIPS_STAT(stats, rays, std::uint64_t(count(live)));
+    if (data_->nodes.empty() || none(live)) return result;
+    HitK<K> h;
+    h.t = rays.tmax, h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
+    h.prim = vint<K>(-1), h.kind = vint<K>(0);
+    h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
+    traverse_packet<K, true>(*data_, rays, live, h, result, stats);
+    return result;
+}
+
+void Geometry::intersect(const RayStream& rays, HitStream& hits) const {
+    hits.resize(rays.padded_size());
+    for (std::size_t i = 0; i < rays.size(); i += W)
+        hits.store(i, intersect<W>(rays.packet<W>(i), rays.active<W>(i)));
+}
+
+void Geometry::occluded(const RayStream& rays, std::vector<std::uint8_t>& out) const {
+    out.assign(rays.padded_size(), 0);
+    for (std::size_t i = 0; i < rays.size(); i += W) {
+        const std::uint32_t bits = movemask(occluded<W>(rays.packet<W>(i), rays.active<W>(i)));
+        for (int l = 0; l < W; ++l) out[i + std::size_t(l)] = (bits >> l) & 1u;
+    }
+}
+
+AABB Geometry::bounds() const {
+    return data_->bounds;
+}
+std::size_t Geometry::triangle_count() const {
+    return data_->triangles;
+}
+std::size_t Geometry::shape_count() const {
+    return data_->shape_total;
+}
+
+template HitK<8> Geometry::intersect<8>(const RayK<8>&, const vbool<8>&,
+                                        bvh::TraversalStats*) const;
+template vbool<8> Geometry::occluded<8>(const RayK<8>&, const vbool<8>&,
+                                        bvh::TraversalStats*) const;
+#if defined(__AVX512F__)
+template HitK<16> Geometry::intersect<16>(const RayK<16>&, const vbool<16>&,
+                                          bvh::TraversalStats*) const;
+template vbool<16> Geometry::occluded<16>(const RayK<16>&, const vbool<16>&,
+                                          bvh::TraversalStats*) const;
+#endif
+
+} // namespace pips

@@ -1,0 +1,67 @@
+#pragma once
+// Geometry: every primitive of a scene in SoA arrays ordered by the BVH over them, and the
+// traversal kernels: closest hit and any hit, for one ray and for a packet of K rays.
+
+#include <memory>
+#include <vector>
+
+#include "core/bvh/build_report.h"
+#include "core/bvh/config.h"
+#include "core/bvh/stats.h"
+#include "core/geometry/hit.h"
+#include "core/geometry/ray_stream.h"
+#include "core/geometry/shapes.h"
+#include "core/math/aabb.h"
+
+namespace pips {
+
+struct GeometryInput {
+    std::vector<TriangleInput> triangles;
+    std::vector<SphereInput> spheres;
+    std::vector<CylinderInput> cylinders;
+    std::vector<BoxInput> boxes;
+};
+
+class Geometry {
+public:
+    /// Builds the BVH (binned SAH, parallel) and the per-kind SoA arrays in BVH order.
+    static Geometry build(const GeometryInput& input, const bvh::Config& config = {},
+                          bvh::BuildReport* report = nullptr);
+
+    Geometry();
+    Geometry(Geometry&&) noexcept;
+    Geometry& operator=(Geometry&&) noexcept;
+    ~Geometry();
+
+    /// Closest hit in (ray.tmin, ray.tmax]; hit.prim = -1 and hit.t = ray.tmax when none. A ray
+    /// with a non-finite origin, direction or tmin, a NaN tmax, or a zero direction hits nothing
+    /// (t = +inf). Triangles with a non-finite vertex are dropped by build.
+    Hit intersect1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;
+    /// Whether anything is hit in (ray.tmin, ray.tmax].
+    bool occluded1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;
+
+    /// The same for K coherent rays; inactive lanes are neither traced nor written (their hit
+    /// fields are unspecified). K = W, and 8 where W = 16.
+    template <int K>
+    HitK<K> intersect(const RayK<K>& rays, const vbool<K>& active,
+                      bvh::TraversalStats* stats = nullptr) const;
+    template <int K>
+    vbool<K> occluded(const RayK<K>& rays, const vbool<K>& active,
+                      bvh::TraversalStats* stats = nullptr) const;
+
+    /// Whole streams, packet by packet (rays that are padding stay misses).
+    void intersect(const RayStream& rays, HitStream& hits) const;
+    void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded) const;
+
+    AABB bounds() const;
+    std::size_t triangle_count() const;
+    std::size_t shape_count() const;
+
+    /// The arrays and nodes, opaque outside geometry.cpp.
+    struct Data;
+
+private:
+    std::unique_ptr<Data> data_;
+};
+
+} // namespace pips

@@ -1,0 +1,36 @@
+#include "core/world.h"
+
+#include "core/error.h"
+
+namespace pips {
+
+World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* report) {
+    auto check = [&](const std::vector<int>& ids, std::size_t prims, const char* kind) {
+        if (ids.size() != prims)
+            throw Error(std::string("scene '") + in.name + "': " + std::to_string(prims) + " " +
+                        kind + "s but " + std::to_string(ids.size()) + " material indices");
+        for (int m : ids)
+            if (m < 0 || std::size_t(m) >= in.materials.size())
+                throw Error(std::string("scene '") + in.name + "': " + kind + " material index " +
+                            std::to_string(m) + " out of range");
+    };
+    check(in.triangle_material, in.geometry.triangles.size(), "triangle");
+    check(in.sphere_material, in.geometry.spheres.size(), "sphere");
+    check(in.cylinder_material, in.geometry.cylinders.size(), "cylinder");
+    check(in.box_material, in.geometry.boxes.size(), "box");
+    World w;
+    w.name = std::move(in.name);
+    w.geometry = Geometry::build(in.geometry, config, report);
+    w.materials = std::move(in.materials);
+    w.triangle_material = std::move(in.triangle_material);
+    w.sphere_material = std::move(in.sphere_material);
+    w.cylinder_material = std::move(in.cylinder_material);
+    w.box_material = std::move(in.box_material);
+    w.lights = std::move(in.lights);
+    w.ambient_light = in.ambient_light;
+    w.background = in.background;
+    w.camera = in.camera;
+    return w;
+}
+
+} // namespace pips
