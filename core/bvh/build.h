@@ -15,6 +15,7 @@ struct PrimRef {
     AABB bounds;
     PrimKind kind;
     std::uint32_t index; ///< in its kind's input list
+    Vec3 centroid{0, 0, 0}; ///< filled in by build_tree
 };
 
 struct Tree {

@@ -6,11 +6,18 @@ namespace pips::bvh {
 /// Binned SAH build (Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies",
 /// IEEE Symposium on Interactive Ray Tracing 2007).
 struct Config {
-    int bins = 16;                 ///< SAH bins per axis per split
-    int max_leaf_size = 8;         ///< primitives a leaf may hold (one kind per leaf)
-    int min_leaf_size = 1;         ///< below this count no split is tried
-    float traversal_cost = 1.0f;   ///< cost of a node visit, in units of one primitive test
+    int bins = 16;         ///< SAH bins per axis per split
+    int max_leaf_size = 8; ///< primitives a leaf may hold (one kind per leaf)
+    int min_leaf_size = 1; ///< below this count no split is tried
+    /// Cost of a node visit in units of one primitive test. Leaves are tested 8 primitives at a
+    /// time, so a visit costs several primitive tests: 4 was fastest for single rays and packets
+    /// on the card pile (docs/bvh.md).
+    float traversal_cost = 4.0f;
     int parallel_threshold = 4096; ///< subtrees with more primitives are built as TBB tasks
+    /// Single rays traverse the tree collapsed 8-wide (one SIMD test for eight children) or the
+    /// binary tree the packets use. Wide is the default; binary is kept to measure the choice
+    /// (bench/layout_bench.cpp, docs/bvh.md).
+    bool wide_single_rays = true;
 };
 
 } // namespace pips::bvh

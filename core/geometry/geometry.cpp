@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/bvh/build.h"
+#include "core/bvh/wide.h"
 #include "core/geometry/box.h"
 #include "core/geometry/cylinder.h"
 #include "core/geometry/sphere.h"
@@ -33,7 +34,8 @@ struct ShapeData {
 
 struct Geometry::Data {
     bvh::Config config;
-    std::vector<bvh::Node> nodes;
+    std::vector<bvh::Node> nodes;    ///< the binary tree: packets
+    std::vector<bvh::WideNode> wide; ///< the same tree collapsed 8-wide: single rays
     AlignedVector<float> x0, y0, z0, x1, y1, z1, x2, y2, z2; // triangles in leaf order, padded
     std::vector<std::int32_t> triangle_id;
     std::vector<ShapeData> shapes[3]; // sphere, cylinder, box, in leaf order
@@ -113,12 +115,65 @@ ShapeSpan<K> shape_span(const Data& d, PrimKind kind, std::size_t i, const RayK<
 
 // ---- one ray -------------------------------------------------------------------------------
 
-/// Closest hit (or, kAny, any hit) below node `start`, with ray.tmax the current closest. Hit
-/// fields prim/kind refer to the kind arrays (leaf order) until finish_hit maps them.
+/// One ray against the primitives of a leaf; ray.tmax shrinks to each closer hit. Returns whether
+/// anything was hit (for kAny: at the first hit). Hit fields prim/kind refer to the kind arrays
+/// (leaf order) until finish_hit maps them.
+template <bool kAny>
+bool leaf_hit1(const Data& d, std::uint32_t first, int count, PrimKind kind, Ray& ray,
+               TriangleRay<1>& tri, Hit& hit) {
+    bool found = false;
+    if (kind == PrimKind::triangle) {
+        for (int j = 0; j < count; j += kLeafLanes) {
+            const std::size_t i = first + std::size_t(j);
+            using V = Vec3v<kLeafLanes>;
+            const V a{load_unaligned<kLeafLanes>(&d.x0[i]), load_unaligned<kLeafLanes>(&d.y0[i]),
+                      load_unaligned<kLeafLanes>(&d.z0[i])};
+            const V b{load_unaligned<kLeafLanes>(&d.x1[i]), load_unaligned<kLeafLanes>(&d.y1[i]),
+                      load_unaligned<kLeafLanes>(&d.z1[i])};
+            const V c{load_unaligned<kLeafLanes>(&d.x2[i]), load_unaligned<kLeafLanes>(&d.y2[i]),
+                      load_unaligned<kLeafLanes>(&d.z2[i])};
+            tri.tmax = ray.tmax;
+            const auto h =
+                intersect_triangles<kLeafLanes>(tri, first_lanes<kLeafLanes>(count - j), a, b, c);
+            if (none(h.hit)) continue;
+            if constexpr (kAny) return true;
+            const float t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
+            const int l = std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
+            ray.tmax = t;
+            hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
+            hit.prim = std::int32_t(i) + l;
+            hit.kind = std::int32_t(PrimKind::triangle);
+            found = true;
+        }
+        return found;
+    }
+    for (int j = 0; j < count; ++j) {
+        const std::size_t i = first + std::size_t(j);
+        const ShapeSpan<1> s = shape_span<1>(d, kind, i, ray);
+        float t;
+        Vec3 normal;
+        if (!first_crossing<1>(s, ray.tmin, ray.tmax, t, normal)) continue;
+        if constexpr (kAny) return true;
+        ray.tmax = t;
+        hit.t = t, hit.u = 0, hit.v = 0;
+        hit.prim = std::int32_t(i);
+        hit.kind = std::int32_t(kind);
+        hit.ng = transform_normal<1>(d.shapes[shape_slot(kind)][i].world_to_object, normal);
+        found = true;
+    }
+    return found;
+}
+
+Vec3 safe_rcp1(const Vec3& dir) {
+    return {1.0f / safe_direction(dir.x), 1.0f / safe_direction(dir.y),
+            1.0f / safe_direction(dir.z)};
+}
+
+/// Closest hit (or, kAny, any hit) below BVH2 node `start`, with ray.tmax the current closest:
+/// the packet kernel's way to finish a subtree one ray at a time.
 template <bool kAny>
 bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::TraversalStats* stats) {
-    const Vec3 rdir{1.0f / safe_direction(ray.dir.x), 1.0f / safe_direction(ray.dir.y),
-                    1.0f / safe_direction(ray.dir.z)};
+    const Vec3 rdir = safe_rcp1(ray.dir);
     TriangleRay<1> tri(ray);
     const bool neg[3] = {ray.dir.x < 0, ray.dir.y < 0, ray.dir.z < 0};
     std::uint32_t stack[bvh::kMaxDepth + 2];
@@ -136,50 +191,69 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
             stack[sp++] = right_first ? n.first + 1 : n.first;
             continue;
         }
-        const int count = n.count();
-        PIPS_STAT(stats, prim_tests, std::uint64_t(count));
-        if (n.kind() == PrimKind::triangle) {
-            for (int j = 0; j < count; j += kLeafLanes) {
-                const std::size_t i = n.first + std::size_t(j);
-                using V = Vec3v<kLeafLanes>;
-                const V a{load_unaligned<kLeafLanes>(&d.x0[i]),
-                          load_unaligned<kLeafLanes>(&d.y0[i]),
-                          load_unaligned<kLeafLanes>(&d.z0[i])};
-                const V b{load_unaligned<kLeafLanes>(&d.x1[i]),
-                          load_unaligned<kLeafLanes>(&d.y1[i]),
-                          load_unaligned<kLeafLanes>(&d.z1[i])};
-                const V c{load_unaligned<kLeafLanes>(&d.x2[i]),
-                          load_unaligned<kLeafLanes>(&d.y2[i]),
-                          load_unaligned<kLeafLanes>(&d.z2[i])};
-                tri.tmax = ray.tmax;
-                const auto h = intersect_triangles<kLeafLanes>(
-                    tri, first_lanes<kLeafLanes>(count - j), a, b, c);
-                if (none(h.hit)) continue;
+        PIPS_STAT(stats, prim_tests, std::uint64_t(n.count()));
+        if (leaf_hit1<kAny>(d, n.first, n.count(), n.kind(), ray, tri, hit)) {
+            if constexpr (kAny) return true;
+            found = true;
+        }
+    }
+    return found;
+}
+
+/// The same from the root of the 8-wide tree: one ray tests all children of a node at once and
+/// visits the hit ones nearest first, skipping any whose entry lies beyond the closest hit.
+template <bool kAny>
+bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
+    using F = vfloat<bvh::kWide>;
+    const Vec3 rdir = safe_rcp1(ray.dir);
+    TriangleRay<1> tri(ray);
+    const F ox(ray.org.x), oy(ray.org.y), oz(ray.org.z);
+    const F rx(rdir.x), ry(rdir.y), rz(rdir.z);
+    const F tmin(ray.tmin);
+    struct Entry {
+        std::uint32_t child, meta;
+        float near;
+    };
+    Entry stack[bvh::kMaxDepth * bvh::kWide];
+    int sp = 0;
+    stack[sp++] = {0, 0, ray.tmin};
+    bool found = false;
+    while (sp > 0) {
+        const Entry e = stack[--sp];
+        if (e.near > ray.tmax) continue;
+        if (e.meta != 0) {
+            const int count = int(e.meta & 0xffu);
+            PIPS_STAT(stats, prim_tests, std::uint64_t(count));
+            if (leaf_hit1<kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), ray, tri,
+                                hit)) {
                 if constexpr (kAny) return true;
-                const float t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
-                const int l = std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
-                ray.tmax = t;
-                hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
-                hit.prim = std::int32_t(i) + l;
-                hit.kind = std::int32_t(PrimKind::triangle);
                 found = true;
             }
-        } else {
-            for (int j = 0; j < count; ++j) {
-                const std::size_t i = n.first + std::size_t(j);
-                const ShapeSpan<1> s = shape_span<1>(d, n.kind(), i, ray);
-                float t;
-                Vec3 normal;
-                if (!first_crossing<1>(s, ray.tmin, ray.tmax, t, normal)) continue;
-                if constexpr (kAny) return true;
-                ray.tmax = t;
-                hit.t = t, hit.u = 0, hit.v = 0;
-                hit.prim = std::int32_t(i);
-                hit.kind = std::int32_t(n.kind());
-                hit.ng =
-                    transform_normal<1>(d.shapes[shape_slot(n.kind())][i].world_to_object, normal);
-                found = true;
-            }
+            continue;
+        }
+        const bvh::WideNode& n = d.wide[e.child];
+        PIPS_STAT(stats, node_visits, 1);
+        const F t0x = (load<bvh::kWide>(n.lo_x) - ox) * rx,
+                t1x = (load<bvh::kWide>(n.hi_x) - ox) * rx;
+        const F t0y = (load<bvh::kWide>(n.lo_y) - oy) * ry,
+                t1y = (load<bvh::kWide>(n.hi_y) - oy) * ry;
+        const F t0z = (load<bvh::kWide>(n.lo_z) - oz) * rz,
+                t1z = (load<bvh::kWide>(n.hi_z) - oz) * rz;
+        const F near = max(max(min(t0x, t1x), min(t0y, t1y)), max(min(t0z, t1z), tmin));
+        const F far = min(min(max(t0x, t1x), max(t0y, t1y)), min(max(t0z, t1z), F(ray.tmax)));
+        std::uint32_t bits = movemask(near <= far * F(kSlabRobust));
+        if (!bits) continue;
+        alignas(32) float dist[bvh::kWide];
+        store(dist, near);
+        // Push the hit children farthest first (insertion by distance), nearest on top.
+        const int base = sp;
+        while (bits) {
+            const int c = std::countr_zero(bits);
+            bits &= bits - 1;
+            Entry x{n.child[c], n.meta[c], dist[c]};
+            int k = sp++;
+            while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
+            stack[k] = x;
         }
     }
     return found;
@@ -206,6 +280,7 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
     using F = vfloat<K>;
     const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
     TriangleRay<K> tri(rays);
+    tri.use_uniform_permutation(active);
     F tmax = rays.tmax;
     // Children are visited in the order of the first active ray's direction: coherent packets
     // share it.
@@ -311,6 +386,20 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
             }
         }
     }
+}
+
+/// Whether the active rays share one octant of directions. Packets that do not (incoherent rays,
+/// random bounces) lose to single rays in the packet kernel, which visits the union of the
+/// lanes' paths: the kernels trace those one ray at a time (measured: docs/bvh.md).
+template <int K>
+bool coherent(const RayK<K>& rays, const vbool<K>& active) {
+    const std::uint32_t live = movemask(active);
+    const int lead = std::countr_zero(live);
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t neg = movemask(rays.dir[k] < vfloat<K>(0.0f)) & live;
+        if (neg != ((neg >> lead) & 1u ? live : 0u)) return false;
+    }
+    return true;
 }
 
 template <int K>
@@ -433,6 +522,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         report->mean_leaf_size = report->leaves ? double(in_leaves) / double(report->leaves) : 0;
     }
     d.nodes = std::move(tree.nodes);
+    if (d.config.wide_single_rays) d.wide = bvh::collapse_wide(d.nodes);
     if (report)
         report->build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -447,7 +537,10 @@ Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
     if (!finite_rays<1>(ray)) h.t = kInf;
     if (data_->nodes.empty() || !finite_rays<1>(ray)) return h;
     Ray r = ray;
-    traverse1<false>(*data_, r, 0, h, stats);
+    if (data_->config.wide_single_rays)
+        traverse_wide1<false>(*data_, r, h, stats);
+    else
+        traverse1<false>(*data_, r, 0, h, stats);
     finish_hit(*data_, h);
     return h;
 }
@@ -457,7 +550,8 @@ bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {
     if (data_->nodes.empty() || !finite_rays<1>(ray)) return false;
     Ray r = ray;
     Hit h;
-    return traverse1<true>(*data_, r, 0, h, stats);
+    return data_->config.wide_single_rays ? traverse_wide1<true>(*data_, r, h, stats)
+                                          : traverse1<true>(*data_, r, 0, h, stats);
 }
 
 template <int K>
@@ -470,6 +564,23 @@ HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
     h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
     PIPS_STAT(stats, rays, std::uint64_t(count(live)));
     if (data_->nodes.empty() || none(live)) return h;
+    if (!coherent<K>(rays, live)) {
+        alignas(64) float t[K], u[K], v[K], nx[K], ny[K], nz[K];
+        alignas(64) std::int32_t prim[K], kind[K];
+        store(t, h.t), store(u, h.u), store(v, h.v), store(nx, h.ng.x), store(ny, h.ng.y);
+        store(nz, h.ng.z), store(prim, h.prim), store(kind, h.kind);
+        for (std::uint32_t bits = movemask(live); bits; bits &= bits - 1) {
+            const int l = std::countr_zero(bits);
+            const Hit one = intersect1(
+                Ray{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l), lane(rays.tmax, l)},
+                stats);
+            t[l] = one.t, u[l] = one.u, v[l] = one.v, prim[l] = one.prim, kind[l] = one.kind;
+            nx[l] = one.ng.x, ny[l] = one.ng.y, nz[l] = one.ng.z;
+        }
+        h.t = load<K>(t), h.u = load<K>(u), h.v = load<K>(v), h.prim = load<K>(prim);
+        h.kind = load<K>(kind), h.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
+        return h;
+    }
     vbool<K> unused = live & !live;
     traverse_packet<K, false>(*data_, rays, live, h, unused, stats);
     finish_packet<K>(*data_, h, float_mask(h.prim >= vint<K>(0)) & live);
@@ -483,6 +594,18 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
     vbool<K> result = live & !live;
     PIPS_STAT(stats, rays, std::uint64_t(count(live)));
     if (data_->nodes.empty() || none(live)) return result;
+    if (!coherent<K>(rays, live)) {
+        alignas(64) float flags[K] = {};
+        for (std::uint32_t bits = movemask(live); bits; bits &= bits - 1) {
+            const int l = std::countr_zero(bits);
+            flags[l] = occluded1(Ray{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l),
+                                     lane(rays.tmax, l)},
+                                 stats)
+                           ? 1.0f
+                           : 0.0f;
+        }
+        return live & (load<K>(flags) == vfloat<K>(1.0f));
+    }
     HitK<K> h;
     h.t = rays.tmax, h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
     h.prim = vint<K>(-1), h.kind = vint<K>(0);

@@ -1,6 +1,7 @@
 #pragma once
 // The watertight ray/triangle test, one triangle against K rays (K = 1 is the oracle).
 
+#include <bit>
 #include <cmath>
 
 #include "core/math/ray.h"
@@ -17,6 +18,10 @@ struct TriangleRay {
     vint<K> kx, ky, kz;
     vfloat<K> sx, sy, sz;
     vfloat<K> tmin, tmax;
+    /// When every active lane shares one permutation (coherent packets nearly always do), its
+    /// axes as scalars, so vertex components are picked once per triangle instead of per lane;
+    /// uniform_kz < 0 otherwise. Set by use_uniform_permutation.
+    int uniform_kx = -1, uniform_ky = -1, uniform_kz = -1;
 
     explicit TriangleRay(const RayK<K>& ray) : org(ray.org), tmin(ray.tmin), tmax(ray.tmax) {
         const Vec3v<K> a = abs(ray.dir);
@@ -32,6 +37,19 @@ struct TriangleRay {
         sx = component(ray.dir, kx) / dz;
         sy = component(ray.dir, ky) / dz;
         sz = vfloat<K>(1.0f) / dz;
+    }
+
+    /// Looks for one permutation shared by the active lanes (see uniform_kz).
+    void use_uniform_permutation(const vbool<K>& active) {
+        uniform_kx = uniform_ky = uniform_kz = -1;
+        std::uint32_t bits = movemask(active);
+        if (!bits) return;
+        const int first = std::countr_zero(bits);
+        const int x = lane(kx, first), y = lane(ky, first), z = lane(kz, first);
+        const vbool<K> same =
+            float_mask((kx == vint<K>(x)) & (ky == vint<K>(y)) & (kz == vint<K>(z)));
+        if ((movemask(same) & bits) != bits) return;
+        uniform_kx = x, uniform_ky = y, uniform_kz = z;
     }
 
     /// v[k] per lane, k in {0, 1, 2}.
@@ -105,6 +123,13 @@ template <int K>
 inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>& active,
                                          const Vec3& v0, const Vec3& v1, const Vec3& v2) {
     auto permuted = [&](const Vec3& v) {
+        if constexpr (K > 1) {
+            if (r.uniform_kz >= 0) {
+                return Vec3v<K>{vfloat<K>(v[r.uniform_kx]) - r.org[r.uniform_kx],
+                                vfloat<K>(v[r.uniform_ky]) - r.org[r.uniform_ky],
+                                vfloat<K>(v[r.uniform_kz]) - r.org[r.uniform_kz]};
+            }
+        }
         const Vec3v<K> p = Vec3v<K>(v) - r.org;
         return Vec3v<K>{TriangleRay<K>::component(p, r.kx), TriangleRay<K>::component(p, r.ky),
                         TriangleRay<K>::component(p, r.kz)};

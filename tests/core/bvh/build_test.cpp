@@ -74,8 +74,8 @@ TEST_CASE("every primitive lands in exactly one single-kind leaf", "[bvh][build]
         const Tree tree = build_tree(refs, config);
         INFO("max leaf " << leaf);
         check_tree(tree, refs, config);
-        // SAH cost of a reasonable tree is far below testing every primitive.
-        CHECK(sah_cost(tree, config) < 200.0);
+        // Far below testing every primitive (20000), and not below one test.
+        CHECK(sah_cost(tree, config) < 0.02 * double(refs.size()));
         CHECK(sah_cost(tree, config) > 1.0);
     }
 }

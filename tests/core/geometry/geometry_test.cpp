@@ -76,6 +76,7 @@ TEST_CASE("single-ray kernels equal brute force on random scenes of every kind",
         const GeometryInput in = random_scene(seed, 150, 6);
         bvh::Config config;
         config.max_leaf_size = seed % 2 ? 8 : 3;
+        config.wide_single_rays = seed <= 2; // both single-ray layouts
         const Geometry g = Geometry::build(in, config);
         const auto rays = random_rays(seed * 77, 250000); // 1M rays over the four scenes
         int mismatches = 0, hits = 0, ties = 0;

@@ -101,3 +101,42 @@ TEMPLATE_LIST_TEST_CASE("packet triangle hits equal scalar hits lane by lane",
         }
     }
 }
+
+TEMPLATE_LIST_TEST_CASE("the shared-permutation fast path of coherent packets equals scalar hits",
+                        "[geometry][triangle]", PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(85);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    alignas(64) float o[3][16], d[3][16];
+    int uniform_packets = 0;
+    for (int round = 0; round < 300; ++round) {
+        const Vec3 v0{u(rng), u(rng), 0.1f * u(rng)}, v1{u(rng), u(rng), 0.1f * u(rng)},
+            v2{u(rng), u(rng), 0.1f * u(rng)};
+        for (int l = 0; l < K; ++l) {
+            // A pinhole's rays down -z; in some rounds one lane runs along x instead.
+            o[0][l] = 0.1f * u(rng), o[1][l] = 0.1f * u(rng), o[2][l] = 3.0f;
+            d[0][l] = 0.3f * u(rng), d[1][l] = 0.3f * u(rng), d[2][l] = -1.0f;
+            if (round % 4 == 0 && l == K / 2) d[0][l] = 5.0f;
+        }
+        const RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
+                           {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
+                           vfloat<K>(0.0f),
+                           vfloat<K>(kInf)};
+        const vbool<K> active = first_lanes<K>(K);
+        TriangleRay<K> tr(rays);
+        tr.use_uniform_permutation(active);
+        uniform_packets += tr.uniform_kz >= 0;
+        CHECK((tr.uniform_kz >= 0) == (round % 4 != 0));
+        const auto h = intersect_triangle<K>(tr, active, v0, v1, v2);
+        for (int l = 0; l < K; ++l) {
+            const Ray r{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const auto s = intersect_triangle<1>(TriangleRay<1>(r), true, v0, v1, v2);
+            REQUIRE(lane(h.hit, l) == s.hit);
+            if (s.hit) {
+                CHECK(lane(h.t, l) == s.t);
+                CHECK(lane(h.u, l) == s.u);
+            }
+        }
+    }
+    CHECK(uniform_packets == 225);
+}

@@ -1,0 +1,335 @@
+// Ray throughput on the card piles: trace/<scene>/<rays>/<kernel>, closest hit for primary and
+// incoherent rays and any hit for shadow rays, by pips' single-ray (pips1) and packet (pipsK,
+// K = W) kernels and by Embree's rtcIntersect1/16 and rtcOccluded1/16 (embree1, embree16) on
+// the same triangles and rays, with 1 and 2 threads each taking an equal share of the packets.
+//
+// Before a kernel is timed its results over the whole ray set are compared with pips' scalar
+// reference (Geometry::intersect1 / occluded1): pips kernels must find exactly the reference's
+// hit count and the same primitive (or occlusion answer) for at least 99.99% of the rays;
+// Embree, whose triangle test is not watertight, must come within 0.01% of the hit count. Both
+// must match the sum of hit distances over rays that both hit to a relative 1e-4.
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "bench/card_pile.h"
+#include "bench/embree_baseline.h"
+#include "bench/ray_sets.h"
+
+namespace pips::bench {
+
+namespace {
+
+enum class RaySet { primary, shadow, incoherent };
+constexpr RaySet kRaySets[] = {RaySet::primary, RaySet::shadow, RaySet::incoherent};
+
+enum class Kernel { pips1, pipsK, embree1, embree16 };
+
+const char* name_of(RaySet set) {
+    switch (set) {
+    case RaySet::primary:
+        return "primary";
+    case RaySet::shadow:
+        return "shadow";
+    case RaySet::incoherent:
+        return "incoherent";
+    }
+    return "";
+}
+const char* name_of(Kernel kernel) {
+    switch (kernel) {
+    case Kernel::pips1:
+        return "pips1";
+    case Kernel::pipsK:
+        return "pipsK";
+    case Kernel::embree1:
+        return "embree1";
+    case Kernel::embree16:
+        return "embree16";
+    }
+    return "";
+}
+bool is_embree(Kernel kernel) {
+    return kernel == Kernel::embree1 || kernel == Kernel::embree16;
+}
+/// Shadow rays ask whether anything is in the way; the others want the closest hit.
+bool any_hit(RaySet set) {
+    return set == RaySet::shadow;
+}
+
+/// What a kernel writes: closest hits, or one occlusion byte per ray.
+struct Results {
+    HitStream hits;
+    std::vector<std::uint8_t> occluded;
+
+    explicit Results(std::size_t padded) : occluded(padded, 0) { hits.resize(padded); }
+};
+
+/// A scene with everything its trace benchmarks share: the pips and Embree acceleration
+/// structures, the ray sets and the reference results.
+struct TraceScene {
+    const CardPile* pile = nullptr;
+    Geometry geometry;
+#if defined(PIPS_HAVE_EMBREE)
+    std::unique_ptr<EmbreeScene> embree;
+#endif
+    RayStream rays[3];
+    std::unique_ptr<Results> reference[3];
+
+    const RayStream& rays_of(RaySet set) const {
+        return rays[int(set)];
+    }
+    const Results& reference_of(RaySet set) const {
+        return *reference[int(set)];
+    }
+};
+
+/// The scalar reference over a whole ray set, in parallel (each ray is independent, so the
+/// result does not depend on the split).
+std::unique_ptr<Results> reference_results(const Geometry& geometry, const RayStream& rays,
+                                           bool any) {
+    auto out = std::make_unique<Results>(rays.padded_size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 4096), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (any)
+                out->occluded[i] = geometry.occluded1(rays.ray(i));
+            else
+                out->hits.store(i, geometry.intersect1(rays.ray(i)));
+        }
+    });
+    return out;
+}
+
+std::unique_ptr<TraceScene> make_trace_scene(std::string_view name) {
+    auto s = std::make_unique<TraceScene>();
+    s->pile = &cached_card_pile(name);
+    const CardPile& pile = *s->pile;
+    s->geometry = Geometry::build(pile.input);
+#if defined(PIPS_HAVE_EMBREE)
+    s->embree = std::make_unique<EmbreeScene>(pile.input.triangles);
+#endif
+    s->rays[int(RaySet::primary)] = primary_rays(pile.camera, kPrimaryWidth, kPrimaryHeight);
+    s->rays[int(RaySet::incoherent)] =
+        incoherent_rays(pile.card_bounds, kIncoherentCount, kIncoherentSeed);
+    for (RaySet set : {RaySet::primary, RaySet::incoherent})
+        s->reference[int(set)] = reference_results(s->geometry, s->rays_of(set), false);
+    s->rays[int(RaySet::shadow)] = shadow_rays(
+        s->rays_of(RaySet::primary), s->reference_of(RaySet::primary).hits, pile.input, pile.light);
+    s->reference[int(RaySet::shadow)] =
+        reference_results(s->geometry, s->rays_of(RaySet::shadow), true);
+    return s;
+}
+
+/// The scene of that name, built on first use (the first caller builds while others wait).
+const TraceScene& trace_scene(std::string_view name) {
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<TraceScene>, std::less<>> scenes;
+    const std::lock_guard lock(mutex);
+    auto it = scenes.find(name);
+    if (it == scenes.end()) it = scenes.emplace(std::string(name), make_trace_scene(name)).first;
+    return *it->second;
+}
+
+#if defined(PIPS_HAVE_EMBREE)
+Coherence coherence_of(RaySet set) {
+    return set == RaySet::incoherent ? Coherence::incoherent : Coherence::coherent;
+}
+#endif
+
+/// Runs kernel over rays first .. last - 1 (multiples of 16) of the set into out.
+void trace(const TraceScene& s, RaySet set, Kernel kernel, std::size_t first, std::size_t last,
+           Results& out) {
+    const RayStream& rays = s.rays_of(set);
+    const bool any = any_hit(set);
+    switch (kernel) {
+    case Kernel::pips1:
+        for (std::size_t i = first; i < std::min(last, rays.size()); ++i) {
+            if (any)
+                out.occluded[i] = s.geometry.occluded1(rays.ray(i));
+            else
+                out.hits.store(i, s.geometry.intersect1(rays.ray(i)));
+        }
+        return;
+    case Kernel::pipsK:
+        for (std::size_t p = first; p < last; p += W) {
+            const vbool<W> active = rays.active<W>(p);
+            if (none(active)) continue; // a packet of padding only
+            if (any) {
+                const std::uint32_t bits =
+                    movemask(s.geometry.occluded<W>(rays.packet<W>(p), active));
+                for (int l = 0; l < W; ++l) out.occluded[p + l] = (bits >> l) & 1u;
+            } else {
+                out.hits.store<W>(p, s.geometry.intersect<W>(rays.packet<W>(p), active));
+            }
+        }
+        return;
+    case Kernel::embree1:
+    case Kernel::embree16:
+#if defined(PIPS_HAVE_EMBREE)
+        if (kernel == Kernel::embree1) {
+            if (any)
+                s.embree->occluded1(rays, first, last, out.occluded, coherence_of(set));
+            else
+                s.embree->intersect1(rays, first, last, out.hits, coherence_of(set));
+        } else {
+            if (any)
+                s.embree->occluded16(rays, first, last, out.occluded, coherence_of(set));
+            else
+                s.embree->intersect16(rays, first, last, out.hits, coherence_of(set));
+        }
+#endif
+        return;
+    }
+}
+
+/// How a kernel's results over the whole set compare with the reference.
+struct Verdict {
+    std::string error; ///< empty when the kernel may be timed
+    double hits = 0, reference_hits = 0;
+    double hit_mismatches = 0;  ///< rays that one hits and the other misses (or occlusion differs)
+    double prim_mismatches = 0; ///< rays both hit, on different primitives
+};
+
+bool hit_at(const Results& r, std::size_t i, bool any) {
+    return any ? r.occluded[i] != 0 : r.hits.prim[i] >= 0;
+}
+
+Verdict compare(const Results& got, const Results& ref, std::size_t count, bool any,
+                bool watertight) {
+    constexpr double kTolerance = 1e-4;
+    Verdict v;
+    double both = 0, sum_t = 0, ref_sum_t = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+        const bool g = hit_at(got, i, any), r = hit_at(ref, i, any);
+        v.hits += g, v.reference_hits += r, v.hit_mismatches += g != r;
+        if (any || !g || !r) continue;
+        ++both;
+        sum_t += got.hits.t[i], ref_sum_t += ref.hits.t[i];
+        v.prim_mismatches += got.hits.prim[i] != ref.hits.prim[i];
+    }
+    auto fail = [&](const std::string& what) {
+        v.error = what + " (hits " + std::to_string(std::int64_t(v.hits)) + ", reference " +
+                  std::to_string(std::int64_t(v.reference_hits)) + ")";
+    };
+    if (watertight) {
+        if (v.hits != v.reference_hits)
+            fail("hit count differs from the scalar reference");
+        else if (v.hit_mismatches + v.prim_mismatches > kTolerance * double(count))
+            fail("more than 0.01% of the rays differ from the scalar reference");
+    } else if (std::abs(v.hits - v.reference_hits) > kTolerance * v.reference_hits) {
+        fail("hit count differs from the scalar reference by more than 0.01%");
+    }
+    if (v.error.empty() && std::abs(sum_t - ref_sum_t) > kTolerance * std::abs(ref_sum_t))
+        fail("sum of hit distances differs from the scalar reference by more than 1e-4: " +
+             std::to_string(sum_t) + " against " + std::to_string(ref_sum_t));
+    return v;
+}
+
+/// The kernel's verdict on the set, computed on first use by a single-threaded pass over every
+/// ray and kept for the other thread counts and repetitions.
+const Verdict& verdict(std::string_view scene, RaySet set, Kernel kernel) {
+    static std::mutex mutex;
+    static std::map<std::string, Verdict> verdicts;
+    const std::string key = std::string(scene) + "/" + name_of(set) + "/" + name_of(kernel);
+    const TraceScene& s = trace_scene(scene);
+    const std::lock_guard lock(mutex);
+    if (auto it = verdicts.find(key); it != verdicts.end()) return it->second;
+    const RayStream& rays = s.rays_of(set);
+    Results got(rays.padded_size());
+    trace(s, set, kernel, 0, rays.padded_size(), got);
+    return verdicts[key] =
+               compare(got, s.reference_of(set), rays.size(), any_hit(set), !is_embree(kernel));
+}
+
+void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set, Kernel kernel) {
+    const TraceScene* s = nullptr;
+    const Verdict* v = nullptr;
+    try {
+        s = &trace_scene(scene);
+        v = &verdict(scene, set, kernel);
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    if (!v->error.empty()) {
+        state.SkipWithError(v->error.c_str());
+        return;
+    }
+    const RayStream& rays = s->rays_of(set);
+    // Equal shares of whole 16-ray packets, so no two threads write one cache line of results.
+    const std::size_t packets = rays.padded_size() / 16;
+    const auto share_begin = [&](int t) {
+        return 16 * (packets * std::size_t(t) / std::size_t(state.threads()));
+    };
+    const std::size_t first = share_begin(state.thread_index());
+    const std::size_t last = share_begin(state.thread_index() + 1);
+    Results out(rays.padded_size());
+    for (auto _ : state) {
+        trace(*s, set, kernel, first, last, out);
+        benchmark::ClobberMemory();
+    }
+    const std::size_t share = std::min(last, rays.size()) - std::min(first, rays.size());
+    // Summed over threads and divided by the wall time (UseRealTime): the rays per second of
+    // the whole process.
+    state.counters["rays_per_second"] =
+        benchmark::Counter(double(share) * double(state.iterations()), benchmark::Counter::kIsRate);
+    if (state.thread_index() == 0) {
+        state.counters["rays"] = double(rays.size());
+        state.counters["hits"] = v->hits;
+        state.counters["hit_mismatches"] = v->hit_mismatches;
+        state.counters["prim_mismatches"] = v->prim_mismatches;
+    }
+}
+
+std::string cpu_model() {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    for (std::string line; std::getline(cpuinfo, line);)
+        if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos)
+            return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+bool register_trace_benchmarks() {
+    benchmark::AddCustomContext("cpu_model", cpu_model());
+#if defined(__clang__)
+    benchmark::AddCustomContext("compiler", "clang " __clang_version__);
+#else
+    benchmark::AddCustomContext("compiler", "g++ " __VERSION__);
+#endif
+    benchmark::AddCustomContext("pips_isa", has_width<16> ? "AVX-512" : "AVX2");
+    benchmark::AddCustomContext("pips_packet_width", std::to_string(W));
+#if defined(PIPS_HAVE_EMBREE)
+    benchmark::AddCustomContext("embree", embree_summary());
+    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK, Kernel::embree1, Kernel::embree16};
+#else
+    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK};
+#endif
+    for (const CardPileScene& scene : kCardPileScenes)
+        for (RaySet set : kRaySets)
+            for (Kernel kernel : kKernels) {
+                const std::string name =
+                    "trace/" + std::string(scene.name) + "/" + name_of(set) + "/" + name_of(kernel);
+                benchmark::RegisterBenchmark(name.c_str(), trace_benchmark, scene.name, set, kernel)
+                    ->Threads(1)
+                    ->Threads(2)
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMillisecond);
+            }
+    return true;
+}
+
+[[maybe_unused]] const bool registered = register_trace_benchmarks();
+
+} // namespace
+
+} // namespace pips::bench
