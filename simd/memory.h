@@ -58,10 +58,27 @@ inline void store_unaligned(float* p, const xsimd::batch<float, A>& v) {
 inline float gather(const float* base, std::int32_t index) {
     return base[index];
 }
+/// (xsimd 8.1 routes AVX-512BW gathers to its element-by-element generic kernel; the hardware
+/// gather instructions are called here instead.)
 template <class A>
 inline xsimd::batch<float, A> gather(const float* base,
                                      const xsimd::batch<std::int32_t, A>& index) {
-    return xsimd::batch<float, A>::gather(base, index);
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>)
+        return _mm512_i32gather_ps(index, base, 4);
+    else if constexpr (std::is_base_of_v<xsimd::avx2, A>)
+        return _mm256_i32gather_ps(base, index, 4);
+    else
+        return xsimd::batch<float, A>::gather(base, index);
+}
+template <class A>
+inline xsimd::batch<std::int32_t, A> gather(const std::int32_t* base,
+                                            const xsimd::batch<std::int32_t, A>& index) {
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>)
+        return _mm512_i32gather_epi32(index, base, 4);
+    else if constexpr (std::is_base_of_v<xsimd::avx2, A>)
+        return _mm256_i32gather_epi32(reinterpret_cast<const int*>(base), index, 4);
+    else
+        return xsimd::batch<std::int32_t, A>::gather(base, index);
 }
 /// As gather, reading only active lanes' indices; inactive lanes read base[0] and return 0, so
 /// garbage indices in lanes that hit nothing never touch memory outside the array.
@@ -74,8 +91,22 @@ inline xsimd::batch<float, A> gather(const float* base, const xsimd::batch<std::
     using I = xsimd::batch<std::int32_t, A>;
     using F = xsimd::batch<float, A>;
     const auto active_i = xsimd::bool_cast(active);
-    const F v = F::gather(base, xsimd::select(active_i, index, I(0)));
+    const F v = gather(base, xsimd::select(active_i, index, I(0)));
     return xsimd::select(active, v, F(0.0f));
+}
+
+/// The same for int lanes (primitive ids of a packet's hits).
+inline std::int32_t gather(const std::int32_t* base, std::int32_t index, bool active) {
+    return active ? base[index] : 0;
+}
+template <class A>
+inline xsimd::batch<std::int32_t, A> gather(const std::int32_t* base,
+                                            const xsimd::batch<std::int32_t, A>& index,
+                                            const xsimd::batch_bool<float, A>& active) {
+    using I = xsimd::batch<std::int32_t, A>;
+    const auto active_i = xsimd::bool_cast(active);
+    const I v = gather(base, xsimd::select(active_i, index, I(0)));
+    return xsimd::select(active_i, v, I(0));
 }
 
 /// The bits of a float as an int and back (the integer ulp steps of offset_ray_origin).

@@ -402,23 +402,40 @@ bool coherent(const RayK<K>& rays, const vbool<K>& active) {
     return true;
 }
 
+/// finish_hit for a packet: triangle lanes gather their vertices and ids and get their normals
+/// in SIMD (the same arithmetic as finish_hit); the rare shape lanes go one by one.
 template <int K>
 void finish_packet(const Data& d, HitK<K>& hit, const vbool<K>& found) {
-    alignas(64) float t[K], u[K], v[K], nx[K], ny[K], nz[K];
-    alignas(64) std::int32_t prim[K], kind[K];
-    store(t, hit.t), store(u, hit.u), store(v, hit.v);
-    store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
-    store(prim, hit.prim), store(kind, hit.kind);
-    const std::uint32_t bits = movemask(found);
-    for (int l = 0; l < K; ++l) {
-        Hit h;
-        h.t = t[l], h.u = u[l], h.v = v[l], h.kind = kind[l], h.ng = {nx[l], ny[l], nz[l]};
-        h.prim = (bits >> l) & 1u ? prim[l] : -1;
-        finish_hit(d, h);
-        prim[l] = h.prim, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
+    using I = vint<K>;
+    const vbool<K> tri = found & float_mask(hit.kind == I(std::int32_t(PrimKind::triangle)));
+    if (any(tri)) {
+        const I i = select(tri, hit.prim, I(0));
+        const Vec3v<K> a{gather(d.x0.data(), i, tri), gather(d.y0.data(), i, tri),
+                         gather(d.z0.data(), i, tri)};
+        const Vec3v<K> b{gather(d.x1.data(), i, tri), gather(d.y1.data(), i, tri),
+                         gather(d.z1.data(), i, tri)};
+        const Vec3v<K> c{gather(d.x2.data(), i, tri), gather(d.y2.data(), i, tri),
+                         gather(d.z2.data(), i, tri)};
+        hit.ng = select(tri, normalize(cross(b - a, c - a)), hit.ng);
+        hit.prim = select(tri, gather(d.triangle_id.data(), i, tri), hit.prim);
     }
-    hit.prim = load<K>(prim);
-    hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
+    const std::uint32_t shape_bits = movemask(found) & ~movemask(tri);
+    if (shape_bits) {
+        alignas(64) float nx[K], ny[K], nz[K];
+        alignas(64) std::int32_t prim[K], kind[K];
+        store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
+        store(prim, hit.prim), store(kind, hit.kind);
+        for (std::uint32_t bits = shape_bits; bits; bits &= bits - 1) {
+            const int l = std::countr_zero(bits);
+            Hit h;
+            h.kind = kind[l], h.prim = prim[l], h.ng = {nx[l], ny[l], nz[l]};
+            finish_hit(d, h);
+            prim[l] = h.prim, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
+        }
+        hit.prim = load<K>(prim);
+        hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
+    }
+    hit.prim = select(found, hit.prim, I(-1));
 }
 
 } // namespace

@@ -62,10 +62,12 @@ struct HitStream {
     AlignedVector<float> t, u, v, ngx, ngy, ngz;
     AlignedVector<std::int32_t> prim, kind;
 
+    /// Sizes the arrays for `padded` rays. Existing values are kept (the kernels overwrite
+    /// every entry of every packet), so a stream reused frame after frame is not cleared again.
     void resize(std::size_t padded) {
-        for (auto* a : {&t, &u, &v, &ngx, &ngy, &ngz}) a->assign(padded, 0.0f);
-        prim.assign(padded, -1);
-        kind.assign(padded, 0);
+        for (auto* a : {&t, &u, &v, &ngx, &ngy, &ngz}) a->resize(padded, 0.0f);
+        prim.resize(padded, -1);
+        kind.resize(padded, 0);
     }
     void store(std::size_t i, const Hit& h) {
         t[i] = h.t, u[i] = h.u, v[i] = h.v, prim[i] = h.prim, kind[i] = h.kind;
