@@ -9,6 +9,7 @@ endif()
 option(PIPS_NATIVE "Compile for the building machine's ISA (-march=native)" ON)
 set(PIPS_MARCH "x86-64-v3" CACHE STRING "-march value used when PIPS_NATIVE is OFF (x86-64-v3 = AVX2+FMA, 8 lanes)")
 option(PIPS_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PIPS_STATS "Count traversal statistics (node visits, primitive tests, active lanes)" OFF)
 option(PIPS_BUILD_TESTS "Build pips_tests" ON)
 option(PIPS_BUILD_BENCH "Build pips_bench" ON)
 
@@ -27,6 +28,9 @@ if(PIPS_NATIVE)
   target_compile_options(pips_flags INTERFACE -march=native)
 else()
   target_compile_options(pips_flags INTERFACE -march=${PIPS_MARCH})
+endif()
+if(PIPS_STATS)
+  target_compile_definitions(pips_flags INTERFACE PIPS_STATS=1)
 endif()
 if(PIPS_SANITIZE)
   target_compile_options(pips_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -47,6 +51,17 @@ add_subdirectory(simd)
 add_subdirectory(core)
 add_subdirectory(scene)
 add_subdirectory(cli)
+
+# ---- fuzzing ----------------------------------------------------------------------------------
+# libFuzzer targets of the .iv and .csg readers (tests/fuzz/), with AddressSanitizer and UBSan.
+# clang only: configure with -DCMAKE_CXX_COMPILER=clang++ -DPIPS_FUZZ=ON (scripts/test does).
+option(PIPS_FUZZ "Build the libFuzzer targets of the scene readers (clang)" OFF)
+if(PIPS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PIPS_FUZZ needs clang++: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(PIPS_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
