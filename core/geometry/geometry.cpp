@@ -484,6 +484,11 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
     }
 
     bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
+    // Sized once: growing nine arrays by push_back costs page faults and copies.
+    const std::size_t n_tri = input.triangles.size() + kLeafLanes;
+    for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
+        a->reserve(n_tri);
+    d.triangle_id.reserve(input.triangles.size());
     // Lay the primitives out in leaf order, per kind, and point each leaf at its kind array.
     for (bvh::Node& n : tree.nodes) {
         if (!n.is_leaf()) continue;

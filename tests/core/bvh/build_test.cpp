@@ -83,7 +83,8 @@ TEST_CASE("every primitive lands in exactly one single-kind leaf", "[bvh][build]
 TEST_CASE("the tree is the same for 1 and 2 threads", "[bvh][build]") {
     Config config;
     config.parallel_threshold = 256;
-    const auto refs = random_refs(3, 30000);
+    // Above 65,536 primitives the builder bins and partitions in parallel blocks.
+    const auto refs = random_refs(3, 150000);
     Tree one, two;
     {
         tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
