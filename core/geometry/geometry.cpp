@@ -75,8 +75,9 @@ Vec3v<K> safe_rcp(const Vec3v<K>& d) {
 }
 
 template <int K>
-vbool<K> box_hit(const bvh::Node& n, const Vec3v<K>& org, const Vec3v<K>& rdir,
-                 const vfloat<K>& tmin, const vfloat<K>& tmax) {
+[[gnu::always_inline]] inline vbool<K> box_hit(const bvh::Node& n, const Vec3v<K>& org,
+                                               const Vec3v<K>& rdir, const vfloat<K>& tmin,
+                                               const vfloat<K>& tmax) {
     using F = vfloat<K>;
     const F t0x = (F(n.lo[0]) - org.x) * rdir.x, t1x = (F(n.hi[0]) - org.x) * rdir.x;
     const F t0y = (F(n.lo[1]) - org.y) * rdir.y, t1y = (F(n.hi[1]) - org.y) * rdir.y;
