@@ -33,7 +33,7 @@ Material matte(const Vec3& colour) {
 
 /// A few spheres on a checkered triangle floor under two point lights: small, fast, and it
 /// shows shadows, a mirror, specular highlights and shared triangle edges at a glance.
-World test_scene() {
+World test_scene(bvh::BuildReport* report) {
     WorldInput w;
     w.name = "test";
     const int light_tile = add_material(w, matte({0.75f, 0.75f, 0.72f}));
@@ -71,7 +71,7 @@ World test_scene() {
     w.ambient_light = {1, 1, 1};
     w.background = {0.55f, 0.65f, 0.8f};
     w.camera = Camera::look_at({0.5f, 2.6f, 6.5f}, {0.2f, 0.6f, 0.0f}, {0, 1, 0}, 0.785398f);
-    return build_world(std::move(w));
+    return build_world(std::move(w), {}, report);
 }
 
 } // namespace
@@ -86,8 +86,8 @@ std::string builtin_summary(const std::string& name) {
     return {};
 }
 
-World builtin_scene(const std::string& name) {
-    if (name == "test") return test_scene();
+World builtin_scene(const std::string& name, bvh::BuildReport* report) {
+    if (name == "test") return test_scene(report);
     std::string known;
     for (const std::string& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;
     throw Error("unknown scene '" + name + "' (built-in scenes: " + known + ")");

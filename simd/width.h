@@ -10,7 +10,9 @@
 // self-initialised _mm512_undefined_* values); the state applies to those headers' code only.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 #include <xsimd/xsimd.hpp>
 #pragma GCC diagnostic pop

@@ -43,8 +43,9 @@ struct Geometry::Data {
     AABB bounds;
     std::size_t triangles = 0, shape_total = 0;
     /// Packets with at most this many active lanes at a node finish the subtree one ray at a
-    /// time (measured: see docs/bvh.md).
-    int single_ray_threshold = 2;
+    /// time. Measured on the card piles (docs/bvh.md), every threshold above 0 lost, so packets
+    /// stay packets once started; the incoherence test at the start is the switch that pays.
+    int single_ray_threshold = 0;
 
     Vec3 v0(std::size_t i) const { return {x0[i], y0[i], z0[i]}; }
     Vec3 v1(std::size_t i) const { return {x1[i], y1[i], z1[i]}; }

@@ -9,42 +9,22 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/support/run_pips.h"
+
 #include "catch2/catch.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
+using Result = pips::test::PipsResult;
 
-/// Runs pips with the given arguments (a shell fragment), capturing stdout, stderr and the exit
-/// code.
 Result run_pips(const std::string& args) {
-    const fs::path dir = fs::path(PIPS_TEST_TMP) / "cli";
-    fs::create_directories(dir);
-    // CTest runs test cases as parallel processes: the capture files are per process.
-    const std::string tag = std::to_string(::getpid());
-    const std::string out = (dir / ("stdout." + tag)).string();
-    const std::string err = (dir / ("stderr." + tag)).string();
-    const std::string cmd = std::string("cd '") + dir.string() + "' && '" + PIPS_EXE + "' " + args +
-                            " >'" + out + "' 2>'" + err + "'";
-    const int status = std::system(cmd.c_str());
-    auto slurp = [](const std::string& p) {
-        std::ifstream f(p);
-        std::stringstream s;
-        s << f.rdbuf();
-        return s.str();
-    };
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return pips::test::run_pips(pips::test::scratch_dir("cli"), args);
 }
 
 int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
+    return pips::test::line_count(s);
 }
 
 fs::path tmp(const std::string& name) {
@@ -130,5 +110,7 @@ TEST_CASE("info prints the scene's statistics", "[cli]") {
     REQUIRE(r.code == 0);
     CHECK(r.out.find("triangles  200") != std::string::npos);
     CHECK(r.out.find("spheres    4") != std::string::npos);
+    CHECK(r.out.find("bvh        ") != std::string::npos);
+    CHECK(r.out.find("SAH cost") != std::string::npos);
     CHECK(run_pips("info nosuchscene").code == 1);
 }

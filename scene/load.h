@@ -1,0 +1,24 @@
+#pragma once
+// Reading a scene from disk: the .iv file, then the .csg file named for it or beside it.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "scene/description.h"
+#include "scene/read_limits.h"
+
+namespace pips::scene {
+
+/// Reads `iv_path` and builds its Description. The CSG trees come from `csg_path` when given
+/// (it must exist), else from the file of the same stem with extension .csg beside the scene
+/// when there is one. Warnings go to `warn`. Throws pips::Error, naming the file (and line and
+/// column), for anything unreadable or malformed; there is no partial result.
+Description load_scene(const std::filesystem::path& iv_path,
+                       const std::optional<std::filesystem::path>& csg_path = {},
+                       const WarningSink& warn = {}, const ReadLimits& limits = {});
+
+/// The whole file as bytes; throws pips::Error("cannot read 'PATH': REASON").
+std::string read_file_bytes(const std::filesystem::path& path);
+
+} // namespace pips::scene

@@ -1,0 +1,29 @@
+# libFuzzer targets of the scene readers, built only with PIPS_FUZZ (clang). scripts/test runs
+# each for a minute from the seed corpus in corpus/, under AddressSanitizer and UBSan.
+#
+# The readers are compiled in directly rather than through pips_scene, so that a fuzz build
+# needs neither the rest of the scene library nor the core's compiled code.
+set(PIPS_SCENE_READER_SOURCES
+  ${PROJECT_SOURCE_DIR}/scene/csg_file.cpp
+  ${PROJECT_SOURCE_DIR}/scene/description.cpp
+  ${PROJECT_SOURCE_DIR}/scene/diagnostics.cpp
+  ${PROJECT_SOURCE_DIR}/scene/face_set.cpp
+  ${PROJECT_SOURCE_DIR}/scene/iv_convert.cpp
+  ${PROJECT_SOURCE_DIR}/scene/iv_fields.cpp
+  ${PROJECT_SOURCE_DIR}/scene/iv_lexer.cpp
+  ${PROJECT_SOURCE_DIR}/scene/iv_nodes.cpp
+  ${PROJECT_SOURCE_DIR}/scene/iv_parser.cpp
+  ${PROJECT_SOURCE_DIR}/scene/name_flags.cpp)
+set(PIPS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+  -fno-omit-frame-pointer)
+# simd/ has GCC-only warning pragmas that clang reports as unknown.
+set(PIPS_FUZZ_COMPILE_FLAGS ${PIPS_FUZZ_FLAGS} -Wno-unknown-warning-option)
+# The readers once, shared by both targets.
+add_library(pips_fuzz_readers OBJECT ${PIPS_SCENE_READER_SOURCES})
+target_link_libraries(pips_fuzz_readers PUBLIC pips_simd)
+target_compile_options(pips_fuzz_readers PUBLIC ${PIPS_FUZZ_COMPILE_FLAGS})
+foreach(reader iv csg)
+  add_executable(pips_fuzz_${reader} ${reader}_fuzz.cpp)
+  target_link_libraries(pips_fuzz_${reader} PRIVATE pips_fuzz_readers)
+  target_link_options(pips_fuzz_${reader} PRIVATE ${PIPS_FUZZ_FLAGS})
+endforeach()
