@@ -14,7 +14,7 @@ namespace pips::bvh {
 struct PrimRef {
     AABB bounds;
     PrimKind kind;
-    std::uint32_t index; ///< in its kind's input list
+    std::uint32_t index;    ///< in its kind's input list
     Vec3 centroid{0, 0, 0}; ///< filled in by build_tree
 };
 

@@ -16,8 +16,8 @@ TEST_CASE("every built-in scene builds with geometry, lights and valid materials
         CHECK(w.geometry.triangle_count() + w.geometry.shape_count() > 0);
         CHECK_FALSE(w.lights.empty());
         CHECK_FALSE(scene::builtin_summary(name).empty());
-        for (const auto* ids : {&w.triangle_material, &w.sphere_material, &w.cylinder_material,
-                                &w.box_material})
+        for (const auto* ids :
+             {&w.triangle_material, &w.sphere_material, &w.cylinder_material, &w.box_material})
             for (int m : *ids) CHECK((m >= 0 && std::size_t(m) < w.materials.size()));
     }
     const World test = scene::builtin_scene("test");
