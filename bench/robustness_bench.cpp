@@ -242,6 +242,18 @@ void BM_offset(benchmark::State& state) {
         points[i] = Vec3{u(rng), u(rng), u(rng)} * distance;
         normals[i] = normalize(Vec3{u(rng), u(rng), u(rng) + 2.0f});
     }
+    // Checked before timing: every offset point is finite, and the robust one lies strictly on
+    // the normal's side of its point (a fixed epsilon may round back onto the point far out).
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec3 q = offset(O, points[i], normals[i]);
+        const double side = (double(q.x) - points[i].x) * normals[i].x +
+                            (double(q.y) - points[i].y) * normals[i].y +
+                            (double(q.z) - points[i].z) * normals[i].z;
+        if (!std::isfinite(q.x + q.y + q.z) || (O == Offset::wachter_binder && !(side > 0))) {
+            state.SkipWithError("offset point not beside its surface point");
+            return;
+        }
+    }
     for (auto _ : state) {
         for (std::size_t i = 0; i < points.size(); ++i) {
             const Vec3 q = offset(O, points[i], normals[i]);
