@@ -42,10 +42,6 @@ struct Geometry::Data {
     std::vector<std::int32_t> shape_id[3];
     AABB bounds;
     std::size_t triangles = 0, shape_total = 0;
-    /// Packets with at most this many active lanes at a node finish the subtree one ray at a
-    /// time. Measured on the card piles (docs/bvh.md), every threshold above 0 lost, so packets
-    /// stay packets once started; the incoherence test at the start is the switch that pays.
-    int single_ray_threshold = 0;
 
     Vec3 v0(std::size_t i) const { return {x0[i], y0[i], z0[i]}; }
     Vec3 v1(std::size_t i) const { return {x1[i], y1[i], z1[i]}; }
@@ -171,8 +167,8 @@ Vec3 safe_rcp1(const Vec3& dir) {
             1.0f / safe_direction(dir.z)};
 }
 
-/// Closest hit (or, kAny, any hit) below BVH2 node `start`, with ray.tmax the current closest:
-/// the packet kernel's way to finish a subtree one ray at a time.
+/// Closest hit (or, kAny, any hit) below binary node `start`, with ray.tmax the current
+/// closest: single rays on the binary tree (Config::wide_single_rays = false, for measuring).
 template <bool kAny>
 bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::TraversalStats* stats) {
     const Vec3 rdir = safe_rcp1(ray.dir);
@@ -299,44 +295,6 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
         PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
         PIPS_STAT(stats, active_lanes, std::uint64_t(count(m)));
         if (none(m)) continue;
-        const int lanes = count(m);
-        if (lanes <= d.single_ray_threshold) {
-            // Few rays left here: finish this subtree one ray at a time.
-            std::uint32_t bits = movemask(m);
-            alignas(64) float t_out[K], u_out[K], v_out[K], nx[K], ny[K], nz[K], tm[K];
-            alignas(64) std::int32_t prim_out[K], kind_out[K];
-            store(t_out, hit.t), store(u_out, hit.u), store(v_out, hit.v), store(tm, tmax);
-            store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
-            store(prim_out, hit.prim), store(kind_out, hit.kind);
-            std::uint32_t hit_bits = 0;
-            while (bits) {
-                const int l = std::countr_zero(bits);
-                bits &= bits - 1;
-                Ray r{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l), tm[l]};
-                Hit h;
-                h.t = t_out[l], h.u = u_out[l], h.v = v_out[l], h.prim = prim_out[l];
-                h.kind = kind_out[l], h.ng = {nx[l], ny[l], nz[l]};
-                if (traverse1<kAny>(d, r, index, h, stats)) {
-                    hit_bits |= 1u << l;
-                    t_out[l] = h.t, u_out[l] = h.u, v_out[l] = h.v, prim_out[l] = h.prim;
-                    kind_out[l] = h.kind, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
-                    tm[l] = h.t;
-                }
-            }
-            hit.t = load<K>(t_out), hit.u = load<K>(u_out), hit.v = load<K>(v_out);
-            hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
-            hit.prim = load<K>(prim_out), hit.kind = load<K>(kind_out);
-            tmax = load<K>(tm);
-            if constexpr (kAny) {
-                alignas(64) float flags[K];
-                for (int l = 0; l < K; ++l) flags[l] = (hit_bits >> l) & 1u ? 1.0f : 0.0f;
-                const vbool<K> now = load<K>(flags) == F(1.0f);
-                occluded = occluded | now;
-                active = active & !now;
-                if (none(active)) return;
-            }
-            continue;
-        }
         if (!n.is_leaf()) {
             const bool right_first = neg[n.axis()];
             stack[sp++] = right_first ? n.first : n.first + 1;
@@ -344,7 +302,7 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
             continue;
         }
         const int prims = n.count();
-        PIPS_STAT(stats, prim_tests, std::uint64_t(prims) * std::uint64_t(lanes));
+        PIPS_STAT(stats, prim_tests, std::uint64_t(prims) * std::uint64_t(count(m)));
         vbool<K> live = m;
         for (int j = 0; j < prims; ++j) {
             const std::size_t i = n.first + std::size_t(j);
