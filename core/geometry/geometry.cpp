@@ -598,14 +598,26 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
 
 void Geometry::intersect(const RayStream& rays, HitStream& hits) const {
     hits.resize(rays.padded_size());
-    for (std::size_t i = 0; i < rays.size(); i += W)
-        hits.store(i, intersect<W>(rays.packet<W>(i), rays.active<W>(i)));
+    intersect(rays, 0, rays.size(), hits);
 }
 
 void Geometry::occluded(const RayStream& rays, std::vector<std::uint8_t>& out) const {
     out.assign(rays.padded_size(), 0);
-    for (std::size_t i = 0; i < rays.size(); i += W) {
-        const std::uint32_t bits = movemask(occluded<W>(rays.packet<W>(i), rays.active<W>(i)));
+    occluded(rays, 0, rays.size(), out);
+}
+
+void Geometry::intersect(const RayStream& rays, std::size_t first, std::size_t last,
+                         HitStream& hits) const {
+    for (std::size_t i = first; i < std::min(last, rays.size()); i += W)
+        hits.store(
+            i, intersect<W>(rays.packet<W>(i), rays.active<W>(i) & first_lanes<W>(int(last - i))));
+}
+
+void Geometry::occluded(const RayStream& rays, std::size_t first, std::size_t last,
+                        std::vector<std::uint8_t>& out) const {
+    for (std::size_t i = first; i < std::min(last, rays.size()); i += W) {
+        const vbool<W> active = rays.active<W>(i) & first_lanes<W>(int(last - i));
+        const std::uint32_t bits = movemask(occluded<W>(rays.packet<W>(i), active));
         for (int l = 0; l < W; ++l) out[i + std::size_t(l)] = (bits >> l) & 1u;
     }
 }

@@ -49,9 +49,17 @@ public:
     vbool<K> occluded(const RayK<K>& rays, const vbool<K>& active,
                       bvh::TraversalStats* stats = nullptr) const;
 
-    /// Whole streams, packet by packet (rays that are padding stay misses).
+    /// Whole streams, packet by packet (rays that are padding stay misses); the results are
+    /// sized to rays.padded_size().
     void intersect(const RayStream& rays, HitStream& hits) const;
     void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded) const;
+    /// Rays [first, last) of a stream, for threads that split it: first must be a multiple of
+    /// W, and the results already sized to rays.padded_size(); packets straddling `last` write
+    /// all their lanes.
+    void intersect(const RayStream& rays, std::size_t first, std::size_t last,
+                   HitStream& hits) const;
+    void occluded(const RayStream& rays, std::size_t first, std::size_t last,
+                  std::vector<std::uint8_t>& occluded) const;
 
     AABB bounds() const;
     std::size_t triangle_count() const;

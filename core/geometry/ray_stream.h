@@ -21,6 +21,12 @@ struct RayStream {
     std::size_t count = 0; ///< rays pushed; the arrays hold count rounded up to 16
 
     std::size_t size() const { return count; }
+
+    /// Room for n rays without reallocating (the arrays grow 16 rays at a time otherwise).
+    void reserve(std::size_t n) {
+        const std::size_t padded = (n + 15) / 16 * 16;
+        for (auto* a : {&ox, &oy, &oz, &dx, &dy, &dz, &tmin, &tmax}) a->reserve(padded);
+    }
     std::size_t padded_size() const { return ox.size(); }
 
     void push(const Ray& r) {

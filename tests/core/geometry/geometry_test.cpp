@@ -163,6 +163,33 @@ TEST_CASE("the stream kernels fill hit and occlusion arrays", "[geometry][traver
     }
 }
 
+TEST_CASE("ranged stream calls cover exactly their rays", "[geometry][traversal]") {
+    const GeometryInput in = random_scene(6, 100, 3);
+    const Geometry g = Geometry::build(in);
+    RayStream stream;
+    stream.reserve(1001);
+    for (const Ray& r : random_rays(66, 1001)) stream.push(r);
+    HitStream whole, parts;
+    std::vector<std::uint8_t> occ_whole, occ_parts(stream.padded_size(), 0);
+    g.intersect(stream, whole);
+    g.occluded(stream, occ_whole);
+    parts.resize(stream.padded_size());
+    // Two "threads": [0, 512) and [512, size), then one range that ends inside a packet.
+    g.intersect(stream, 0, 512, parts);
+    g.intersect(stream, 512, stream.size(), parts);
+    g.occluded(stream, 0, 512, occ_parts);
+    g.occluded(stream, 512, stream.size(), occ_parts);
+    for (std::size_t i = 0; i < stream.size(); ++i) {
+        CHECK(parts.prim[i] == whole.prim[i]);
+        CHECK(parts.t[i] == whole.t[i]);
+        CHECK(occ_parts[i] == occ_whole[i]);
+    }
+    HitStream partial;
+    partial.resize(stream.padded_size());
+    g.intersect(stream, 0, 20, partial);
+    for (std::size_t i = 0; i < 32; ++i) CHECK(partial.prim[i] == (i < 20 ? whole.prim[i] : -1));
+}
+
 TEST_CASE("rays from inside closed meshes never escape through shared edges or vertices",
           "[geometry][watertight]") {
     // A finely tessellated sphere: near the poles its triangles are long and thin fans.
