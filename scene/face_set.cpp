@@ -256,10 +256,10 @@ Mesh build_face_set(const FaceSetContext& ctx, FaceSetStats& stats) {
         return f.ints[entry];
     };
 
-    // ---- materials: one Inventor index per face ----
-    auto material_of = [&](std::size_t p) -> std::int32_t {
-        const std::uint32_t c0 = poly.first[p];
-        switch (mb) {
+    // ---- bindings: which value of a list a face (and its corner c) takes ----
+    auto bound_index = [&](Binding b, const FieldValue* list, const char* list_name, std::size_t p,
+                           std::uint32_t c) -> std::int32_t {
+        switch (b) {
         case Binding::default_binding:
         case Binding::overall:
             return 0;
@@ -269,38 +269,27 @@ Mesh build_face_set(const FaceSetContext& ctx, FaceSetStats& stats) {
         case Binding::per_part_indexed:
         case Binding::per_face_indexed:
             if (!indexed) return std::int32_t(p);
-            return list_entry(*material_index, "materialIndex", p, "face");
+            return list_entry(*list, list_name, p, "face");
         case Binding::per_vertex:
-            // Simplification: one material per face, that of its first vertex.
-            return indexed ? std::int32_t(c0) : std::int32_t(poly.coord[c0]);
+            return indexed ? std::int32_t(c) : std::int32_t(poly.coord[c]);
         case Binding::per_vertex_indexed:
-            if (!indexed || unset(*material_index)) return std::int32_t(poly.coord[c0]);
-            return list_entry(*material_index, "materialIndex", poly.slot[c0], "coordIndex entry");
+            if (!indexed || unset(*list)) return std::int32_t(poly.coord[c]);
+            return list_entry(*list, list_name, poly.slot[c], "coordIndex entry");
         }
         return 0;
+    };
+    // Materials: one per face; a per-vertex binding takes the face's first vertex's
+    // (a simplification, docs/scene-format.md).
+    auto material_of = [&](std::size_t p) {
+        return bound_index(mb, material_index, "materialIndex", p, poly.first[p]);
     };
 
     // ---- normals: one source normal per corner ----
     const std::vector<float>* normal_values =
         ctx.normals ? &ctx.normals->field("vector").floats : nullptr;
     const std::size_t normal_count = normal_values ? normal_values->size() / 3 : 0;
-    auto normal_of = [&](std::size_t p, std::uint32_t c) -> std::int32_t {
-        switch (nb) {
-        case Binding::overall:
-            return 0;
-        case Binding::per_part:
-        case Binding::per_face:
-            return std::int32_t(p);
-        case Binding::per_part_indexed:
-        case Binding::per_face_indexed:
-            if (!indexed) return std::int32_t(p);
-            return list_entry(*normal_index, "normalIndex", p, "face");
-        case Binding::per_vertex:
-            return indexed ? std::int32_t(c) : std::int32_t(poly.coord[c]);
-        default:
-            if (!indexed || unset(*normal_index)) return std::int32_t(poly.coord[c]);
-            return list_entry(*normal_index, "normalIndex", poly.slot[c], "coordIndex entry");
-        }
+    auto normal_of = [&](std::size_t p, std::uint32_t c) {
+        return bound_index(nb, normal_index, "normalIndex", p, c);
     };
 
     // ---- texture coordinates: per vertex, indexed like coordinates unless listed ----
