@@ -257,6 +257,23 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
     return found;
 }
 
+/// The single-ray traversal the Config asks for, from the root.
+template <bool kAny>
+bool trace1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
+    return d.config.wide_single_rays ? traverse_wide1<kAny>(d, ray, hit, stats)
+                                     : traverse1<kAny>(d, ray, 0, hit, stats);
+}
+
+/// Hits of K rays that found nothing: t = tmax, prim -1.
+template <int K>
+HitK<K> miss_hits(const vfloat<K>& tmax) {
+    HitK<K> h;
+    h.t = tmax, h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
+    h.prim = vint<K>(-1), h.kind = vint<K>(0);
+    h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
+    return h;
+}
+
 /// Maps a hit's leaf-order index to its input index and completes its unit normal.
 void finish_hit(const Data& d, Hit& h) {
     if (h.prim < 0) return;
@@ -513,16 +530,12 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
 }
 
 Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
-    Hit h;
-    h.t = ray.tmax, h.u = 0, h.v = 0, h.prim = -1, h.kind = 0, h.ng = {0, 0, 0};
     PIPS_STAT(stats, rays, 1);
-    if (!finite_rays<1>(ray)) h.t = kInf;
-    if (data_->nodes.empty() || !finite_rays<1>(ray)) return h;
+    const bool valid = finite_rays<1>(ray);
+    Hit h = miss_hits<1>(valid ? ray.tmax : kInf);
+    if (data_->nodes.empty() || !valid) return h;
     Ray r = ray;
-    if (data_->config.wide_single_rays)
-        traverse_wide1<false>(*data_, r, h, stats);
-    else
-        traverse1<false>(*data_, r, 0, h, stats);
+    trace1<false>(*data_, r, h, stats);
     finish_hit(*data_, h);
     return h;
 }
@@ -532,32 +545,30 @@ bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {
     if (data_->nodes.empty() || !finite_rays<1>(ray)) return false;
     Ray r = ray;
     Hit h;
-    return data_->config.wide_single_rays ? traverse_wide1<true>(*data_, r, h, stats)
-                                          : traverse1<true>(*data_, r, 0, h, stats);
+    return trace1<true>(*data_, r, h, stats);
 }
 
 template <int K>
 HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
                             bvh::TraversalStats* stats) const {
-    HitK<K> h;
     const vbool<K> live = active & finite_rays<K>(rays);
-    h.t = select(live, rays.tmax, vfloat<K>(kInf)), h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
-    h.prim = vint<K>(-1), h.kind = vint<K>(0);
-    h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
+    HitK<K> h = miss_hits<K>(select(live, rays.tmax, vfloat<K>(kInf)));
     PIPS_STAT(stats, rays, std::uint64_t(count(live)));
     if (data_->nodes.empty() || none(live)) return h;
     if (!coherent<K>(rays, live)) {
+        Ray one[K];
+        split_rays<K>(rays, one);
         alignas(64) float t[K], u[K], v[K], nx[K], ny[K], nz[K];
         alignas(64) std::int32_t prim[K], kind[K];
         store(t, h.t), store(u, h.u), store(v, h.v), store(nx, h.ng.x), store(ny, h.ng.y);
         store(nz, h.ng.z), store(prim, h.prim), store(kind, h.kind);
         for (std::uint32_t bits = movemask(live); bits; bits &= bits - 1) {
             const int l = std::countr_zero(bits);
-            const Hit one = intersect1(
-                Ray{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l), lane(rays.tmax, l)},
-                stats);
-            t[l] = one.t, u[l] = one.u, v[l] = one.v, prim[l] = one.prim, kind[l] = one.kind;
-            nx[l] = one.ng.x, ny[l] = one.ng.y, nz[l] = one.ng.z;
+            Hit hit = miss_hits<1>(one[l].tmax);
+            trace1<false>(*data_, one[l], hit, stats);
+            finish_hit(*data_, hit);
+            t[l] = hit.t, u[l] = hit.u, v[l] = hit.v, prim[l] = hit.prim, kind[l] = hit.kind;
+            nx[l] = hit.ng.x, ny[l] = hit.ng.y, nz[l] = hit.ng.z;
         }
         h.t = load<K>(t), h.u = load<K>(u), h.v = load<K>(v), h.prim = load<K>(prim);
         h.kind = load<K>(kind), h.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
@@ -577,21 +588,17 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
     PIPS_STAT(stats, rays, std::uint64_t(count(live)));
     if (data_->nodes.empty() || none(live)) return result;
     if (!coherent<K>(rays, live)) {
+        Ray one[K];
+        split_rays<K>(rays, one);
         alignas(64) float flags[K] = {};
         for (std::uint32_t bits = movemask(live); bits; bits &= bits - 1) {
             const int l = std::countr_zero(bits);
-            flags[l] = occluded1(Ray{lane(rays.org, l), lane(rays.dir, l), lane(rays.tmin, l),
-                                     lane(rays.tmax, l)},
-                                 stats)
-                           ? 1.0f
-                           : 0.0f;
+            Hit unused_hit;
+            flags[l] = trace1<true>(*data_, one[l], unused_hit, stats) ? 1.0f : 0.0f;
         }
         return live & (load<K>(flags) == vfloat<K>(1.0f));
     }
-    HitK<K> h;
-    h.t = rays.tmax, h.u = vfloat<K>(0.0f), h.v = vfloat<K>(0.0f);
-    h.prim = vint<K>(-1), h.kind = vint<K>(0);
-    h.ng = {vfloat<K>(0.0f), vfloat<K>(0.0f), vfloat<K>(0.0f)};
+    HitK<K> h = miss_hits<K>(rays.tmax);
     traverse_packet<K, true>(*data_, rays, live, h, result, stats);
     return result;
 }

@@ -19,4 +19,16 @@ struct RayK {
 
 using Ray = RayK<1>;
 
+/// The K rays of a packet as single rays, each component stored once (lane() per ray would
+/// store the whole packet again for every ray).
+template <int K>
+inline void split_rays(const RayK<K>& p, Ray out[K]) {
+    alignas(64) float c[8][K];
+    store(c[0], p.org.x), store(c[1], p.org.y), store(c[2], p.org.z);
+    store(c[3], p.dir.x), store(c[4], p.dir.y), store(c[5], p.dir.z);
+    store(c[6], p.tmin), store(c[7], p.tmax);
+    for (int l = 0; l < K; ++l)
+        out[l] = {{c[0][l], c[1][l], c[2][l]}, {c[3][l], c[4][l], c[5][l]}, c[6][l], c[7][l]};
+}
+
 } // namespace pips

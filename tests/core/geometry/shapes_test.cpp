@@ -7,6 +7,7 @@
 #include "core/geometry/cylinder.h"
 #include "core/geometry/sphere.h"
 #include "tests/support/float_cases.h"
+#include "tests/support/packet_rays.h"
 #include "tests/support/widths.h"
 
 #include "catch2/catch.hpp"
@@ -86,14 +87,11 @@ TEMPLATE_LIST_TEST_CASE("packet cylinder and box spans equal the scalar ones",
                 d[k][l] = (l + k + round) % 4 == 0 ? 0.0f : u(rng); // axis-parallel lanes
             }
         }
-        const RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
-                           {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
-                           vfloat<K>(0.0f),
-                           vfloat<K>(kInf)};
+        const RayK<K> rays = pips::test::packet_rays<K>(o, d);
         const auto cyl = intersect_cylinder<K>(rays, 0.8f, 1.5f);
         const auto box = intersect_box<K>(rays, {0.5f, 1.0f, 1.5f});
         for (int l = 0; l < K; ++l) {
-            const Ray r{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const Ray r = pips::test::lane_ray(o, d, l);
             const auto c1 = intersect_cylinder<1>(r, 0.8f, 1.5f);
             const auto b1 = intersect_box<1>(r, {0.5f, 1.0f, 1.5f});
             REQUIRE(lane(cyl.hit, l) == c1.hit);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/geometry/sphere.h"
+#include "tests/support/packet_rays.h"
 #include "tests/support/widths.h"
 
 #include "catch2/catch.hpp"
@@ -55,13 +56,10 @@ TEMPLATE_LIST_TEST_CASE("packet sphere spans equal scalar spans", "[geometry][sp
         const float r = 0.1f + std::fabs(u(rng));
         for (int l = 0; l < K; ++l)
             for (int k = 0; k < 3; ++k) o[k][l] = u(rng) * 4.0f, d[k][l] = u(rng);
-        const RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
-                           {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
-                           vfloat<K>(0.0f),
-                           vfloat<K>(kInf)};
+        const RayK<K> rays = pips::test::packet_rays<K>(o, d);
         const auto s = intersect_sphere<K>(rays, c, r);
         for (int l = 0; l < K; ++l) {
-            const Ray one{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const Ray one = pips::test::lane_ray(o, d, l);
             const auto e = intersect_sphere<1>(one, c, r);
             REQUIRE(lane(s.hit, l) == e.hit);
             if (e.hit) {

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/geometry/triangle.h"
+#include "tests/support/packet_rays.h"
 #include "tests/support/widths.h"
 
 #include "catch2/catch.hpp"
@@ -83,14 +84,11 @@ TEMPLATE_LIST_TEST_CASE("packet triangle hits equal scalar hits lane by lane",
             }
             if (d[0][l] == 0 && d[1][l] == 0 && d[2][l] == 0) d[2][l] = -1.0f;
         }
-        RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
-                     {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
-                     vfloat<K>(0.0f),
-                     vfloat<K>(kInf)};
+        RayK<K> rays = pips::test::packet_rays<K>(o, d);
         const vbool<K> active = first_lanes<K>(K - round % 3);
         const auto h = intersect_triangle<K>(TriangleRay<K>(rays), active, v0, v1, v2);
         for (int l = 0; l < K; ++l) {
-            const Ray r{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const Ray r = pips::test::lane_ray(o, d, l);
             const auto s = intersect_triangle<1>(TriangleRay<1>(r), lane(active, l), v0, v1, v2);
             REQUIRE(lane(h.hit, l) == s.hit);
             if (s.hit) {
@@ -118,10 +116,7 @@ TEMPLATE_LIST_TEST_CASE("the shared-permutation fast path of coherent packets eq
             d[0][l] = 0.3f * u(rng), d[1][l] = 0.3f * u(rng), d[2][l] = -1.0f;
             if (round % 4 == 0 && l == K / 2) d[0][l] = 5.0f;
         }
-        const RayK<K> rays{{load<K>(o[0]), load<K>(o[1]), load<K>(o[2])},
-                           {load<K>(d[0]), load<K>(d[1]), load<K>(d[2])},
-                           vfloat<K>(0.0f),
-                           vfloat<K>(kInf)};
+        const RayK<K> rays = pips::test::packet_rays<K>(o, d);
         const vbool<K> active = first_lanes<K>(K);
         TriangleRay<K> tr(rays);
         tr.use_uniform_permutation(active);
@@ -129,7 +124,7 @@ TEMPLATE_LIST_TEST_CASE("the shared-permutation fast path of coherent packets eq
         CHECK((tr.uniform_kz >= 0) == (round % 4 != 0));
         const auto h = intersect_triangle<K>(tr, active, v0, v1, v2);
         for (int l = 0; l < K; ++l) {
-            const Ray r{{o[0][l], o[1][l], o[2][l]}, {d[0][l], d[1][l], d[2][l]}, 0.0f, kInf};
+            const Ray r = pips::test::lane_ray(o, d, l);
             const auto s = intersect_triangle<1>(TriangleRay<1>(r), true, v0, v1, v2);
             REQUIRE(lane(h.hit, l) == s.hit);
             if (s.hit) {
