@@ -147,17 +147,18 @@ Coherence coherence_of(RaySet set) {
 #endif
 
 /// Runs kernel over rays first .. last - 1 (multiples of 16) of the set into out.
+/// With PIPS_STATS, pips' kernels count into stats (null: not counted).
 void trace(const TraceScene& s, RaySet set, Kernel kernel, std::size_t first, std::size_t last,
-           Results& out) {
+           Results& out, bvh::TraversalStats* stats = nullptr) {
     const RayStream& rays = s.rays_of(set);
     const bool any = any_hit(set);
     switch (kernel) {
     case Kernel::pips1:
         for (std::size_t i = first; i < std::min(last, rays.size()); ++i) {
             if (any)
-                out.occluded[i] = s.geometry.occluded1(rays.ray(i));
+                out.occluded[i] = s.geometry.occluded1(rays.ray(i), stats);
             else
-                out.hits.store(i, s.geometry.intersect1(rays.ray(i)));
+                out.hits.store(i, s.geometry.intersect1(rays.ray(i), stats));
         }
         return;
     case Kernel::pipsK:
@@ -166,10 +167,10 @@ void trace(const TraceScene& s, RaySet set, Kernel kernel, std::size_t first, st
             if (none(active)) continue; // a packet of padding only
             if (any) {
                 const std::uint32_t bits =
-                    movemask(s.geometry.occluded<W>(rays.packet<W>(p), active));
+                    movemask(s.geometry.occluded<W>(rays.packet<W>(p), active, stats));
                 for (int l = 0; l < W; ++l) out.occluded[p + l] = (bits >> l) & 1u;
             } else {
-                out.hits.store<W>(p, s.geometry.intersect<W>(rays.packet<W>(p), active));
+                out.hits.store<W>(p, s.geometry.intersect<W>(rays.packet<W>(p), active, stats));
             }
         }
         return;
@@ -198,6 +199,7 @@ struct Verdict {
     double hits = 0, reference_hits = 0;
     double hit_mismatches = 0;  ///< rays that one hits and the other misses (or occlusion differs)
     double prim_mismatches = 0; ///< rays both hit, on different primitives
+    bvh::TraversalStats stats;  ///< of the checking pass (pips kernels, PIPS_STATS builds)
 };
 
 bool hit_at(const Results& r, std::size_t i, bool any) {
@@ -246,9 +248,12 @@ const Verdict& verdict(std::string_view scene, RaySet set, Kernel kernel) {
     if (auto it = verdicts.find(key); it != verdicts.end()) return it->second;
     const RayStream& rays = s.rays_of(set);
     Results got(rays.padded_size());
-    trace(s, set, kernel, 0, rays.padded_size(), got);
-    return verdicts[key] =
-               compare(got, s.reference_of(set), rays.size(), any_hit(set), !is_embree(kernel));
+    bvh::TraversalStats stats;
+    trace(s, set, kernel, 0, rays.padded_size(), got, &stats);
+    Verdict& v = verdicts[key] =
+        compare(got, s.reference_of(set), rays.size(), any_hit(set), !is_embree(kernel));
+    v.stats = stats;
+    return v;
 }
 
 void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set, Kernel kernel) {
@@ -288,6 +293,18 @@ void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set
         state.counters["hits"] = v->hits;
         state.counters["hit_mismatches"] = v->hit_mismatches;
         state.counters["prim_mismatches"] = v->prim_mismatches;
+#if defined(PIPS_STATS)
+        // Traversal counters of the checking pass, per ray; packet steps are node and leaf
+        // visits of a whole packet, and active_lane_fraction the mean share of its lanes live.
+        const bvh::TraversalStats& t = v->stats;
+        if (!is_embree(kernel) && t.rays > 0) {
+            state.counters["nodes_per_ray"] = double(t.node_visits) / double(t.rays);
+            state.counters["prims_per_ray"] = double(t.prim_tests) / double(t.rays);
+            if (t.packet_steps > 0)
+                state.counters["active_lane_fraction"] =
+                    double(t.active_lanes) / (double(t.packet_steps) * double(W));
+        }
+#endif
     }
 }
 

@@ -69,15 +69,28 @@ inline xsimd::batch<float, A> fma(const xsimd::batch<float, A>& a, const xsimd::
     else
         return xsimd::fma(a, b, c);
 }
+/// The x86 min/max instructions return their second operand when either is NaN (and when the
+/// operands compare equal), which is exactly a < b ? a : b: one instruction instead of the
+/// compare and blend that xsimd's select compiles to.
 template <class A>
 inline xsimd::batch<float, A> min(const xsimd::batch<float, A>& a,
                                   const xsimd::batch<float, A>& b) {
-    return xsimd::select(a < b, a, b);
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>)
+        return _mm512_min_ps(a, b);
+    else if constexpr (std::is_base_of_v<xsimd::avx, A>)
+        return _mm256_min_ps(a, b);
+    else
+        return xsimd::select(a < b, a, b);
 }
 template <class A>
 inline xsimd::batch<float, A> max(const xsimd::batch<float, A>& a,
                                   const xsimd::batch<float, A>& b) {
-    return xsimd::select(a > b, a, b);
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>)
+        return _mm512_max_ps(a, b);
+    else if constexpr (std::is_base_of_v<xsimd::avx, A>)
+        return _mm256_max_ps(a, b);
+    else
+        return xsimd::select(a > b, a, b);
 }
 template <class A>
 inline xsimd::batch<std::int32_t, A> min(const xsimd::batch<std::int32_t, A>& a,
@@ -139,20 +152,42 @@ inline float reduce_add(const xsimd::batch<float, A>& a) {
 /// the sign of a zero result when both -0 and +0 are present).
 template <class A>
 inline float reduce_min(const xsimd::batch<float, A>& a) {
-    alignas(64) float lanes[xsimd::batch<float, A>::size];
-    xsimd::select(xsimd::isnan(a), xsimd::batch<float, A>(kInf), a).store_aligned(lanes);
-    float m = kInf;
-    for (float v : lanes) m = min(v, m);
-    return m;
+    using F = xsimd::batch<float, A>;
+    const F x = xsimd::select(xsimd::isnan(a), F(kInf), a);
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+        return _mm512_reduce_min_ps(x);
+    } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+        __m128 m = _mm_min_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+        m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+        m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+        return _mm_cvtss_f32(m);
+    } else {
+        alignas(64) float lanes[F::size];
+        x.store_aligned(lanes);
+        float m = kInf;
+        for (float v : lanes) m = min(v, m);
+        return m;
+    }
 }
 /// Largest lane that is not NaN; -inf when all are NaN.
 template <class A>
 inline float reduce_max(const xsimd::batch<float, A>& a) {
-    alignas(64) float lanes[xsimd::batch<float, A>::size];
-    xsimd::select(xsimd::isnan(a), xsimd::batch<float, A>(-kInf), a).store_aligned(lanes);
-    float m = -kInf;
-    for (float v : lanes) m = max(v, m);
-    return m;
+    using F = xsimd::batch<float, A>;
+    const F x = xsimd::select(xsimd::isnan(a), F(-kInf), a);
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+        return _mm512_reduce_max_ps(x);
+    } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+        __m128 m = _mm_max_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+        m = _mm_max_ps(m, _mm_movehl_ps(m, m));
+        m = _mm_max_ss(m, _mm_shuffle_ps(m, m, 1));
+        return _mm_cvtss_f32(m);
+    } else {
+        alignas(64) float lanes[F::size];
+        x.store_aligned(lanes);
+        float m = -kInf;
+        for (float v : lanes) m = max(v, m);
+        return m;
+    }
 }
 
 } // namespace pips

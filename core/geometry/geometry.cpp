@@ -72,13 +72,13 @@ Vec3v<K> safe_rcp(const Vec3v<K>& d) {
 }
 
 template <int K>
-[[gnu::always_inline]] inline vbool<K> box_hit(const bvh::Node& n, const Vec3v<K>& org,
-                                               const Vec3v<K>& rdir, const vfloat<K>& tmin,
-                                               const vfloat<K>& tmax) {
+[[gnu::always_inline]] inline vbool<K> box_hit(const float lo[3], const float hi[3],
+                                               const Vec3v<K>& org, const Vec3v<K>& rdir,
+                                               const vfloat<K>& tmin, const vfloat<K>& tmax) {
     using F = vfloat<K>;
-    const F t0x = (F(n.lo[0]) - org.x) * rdir.x, t1x = (F(n.hi[0]) - org.x) * rdir.x;
-    const F t0y = (F(n.lo[1]) - org.y) * rdir.y, t1y = (F(n.hi[1]) - org.y) * rdir.y;
-    const F t0z = (F(n.lo[2]) - org.z) * rdir.z, t1z = (F(n.hi[2]) - org.z) * rdir.z;
+    const F t0x = (F(lo[0]) - org.x) * rdir.x, t1x = (F(hi[0]) - org.x) * rdir.x;
+    const F t0y = (F(lo[1]) - org.y) * rdir.y, t1y = (F(hi[1]) - org.y) * rdir.y;
+    const F t0z = (F(lo[2]) - org.z) * rdir.z, t1z = (F(hi[2]) - org.z) * rdir.z;
     const F near = max(max(min(t0x, t1x), min(t0y, t1y)), max(min(t0z, t1z), tmin));
     const F far = min(min(max(t0x, t1x), max(t0y, t1y)), min(max(t0z, t1z), tmax));
     return near <= far * F(kSlabRobust);
@@ -181,7 +181,7 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
     while (sp > 0) {
         const bvh::Node& n = d.nodes[stack[--sp]];
         PIPS_STAT(stats, node_visits, 1);
-        if (!box_hit<1>(n, ray.org, rdir, ray.tmin, ray.tmax)) continue;
+        if (!box_hit<1>(n.lo, n.hi, ray.org, rdir, ray.tmin, ray.tmax)) continue;
         if (!n.is_leaf()) {
             // Near child last, so it is popped first.
             const bool right_first = neg[n.axis()];
@@ -289,6 +289,81 @@ void finish_hit(const Data& d, Hit& h) {
 
 // ---- packets -------------------------------------------------------------------------------
 
+/// K rays against the primitives of a leaf; `live` are the lanes that may reach it. Closest hit:
+/// tmax and hit shrink per lane. Any hit: occluded lanes join `occluded` and leave `active`;
+/// returns true when no active lane is left.
+template <int K, bool kAny>
+bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, const RayK<K>& rays,
+                 TriangleRay<K>& tri, vbool<K> live, vbool<K>& active, vfloat<K>& tmax,
+                 HitK<K>& hit, vbool<K>& occluded) {
+    using F = vfloat<K>;
+    // With one permutation for all lanes (coherent packets), the coordinate arrays are picked
+    // once for the leaf, in local pointers the compiler keeps in registers.
+    const float* p[9] = {};
+    if (kind == PrimKind::triangle && tri.uniform_kz >= 0) {
+        const float* const v0[3] = {d.x0.data(), d.y0.data(), d.z0.data()};
+        const float* const v1[3] = {d.x1.data(), d.y1.data(), d.z1.data()};
+        const float* const v2[3] = {d.x2.data(), d.y2.data(), d.z2.data()};
+        const int axes[3] = {tri.uniform_kx, tri.uniform_ky, tri.uniform_kz};
+        for (int k = 0; k < 3; ++k)
+            p[k] = v0[axes[k]], p[3 + k] = v1[axes[k]], p[6 + k] = v2[axes[k]];
+    }
+    for (int j = 0; j < prims; ++j) {
+        const std::size_t i = first + std::size_t(j);
+        vbool<K> got;
+        F t;
+        if (kind == PrimKind::triangle) {
+            tri.tmax = tmax;
+            const TriangleHit<K> h =
+                p[0] ? intersect_triangle_permuted<K>(tri, live, {p[0][i], p[1][i], p[2][i]},
+                                                      {p[3][i], p[4][i], p[5][i]},
+                                                      {p[6][i], p[7][i], p[8][i]})
+                     : intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
+            got = h.hit;
+            if constexpr (kAny) {
+                if (none(got)) continue;
+            }
+            t = h.t;
+            if constexpr (!kAny) {
+                hit.u = select(got, h.u, hit.u);
+                hit.v = select(got, h.v, hit.v);
+                // The unnormalized normal now, from the vertices at hand (as finish_hit does),
+                // rather than gathering nine coordinates per lane at the end.
+                const Vec3 a = d.v0(i);
+                hit.ng = select(got, Vec3v<K>(cross(d.v1(i) - a, d.v2(i) - a)), hit.ng);
+            }
+        } else {
+            RayK<K> r = rays;
+            r.tmax = tmax;
+            const ShapeSpan<K> s = shape_span<K>(d, kind, i, r);
+            Vec3v<K> normal;
+            got = live & first_crossing<K>(s, rays.tmin, tmax, t, normal);
+            if (none(got)) continue;
+            if constexpr (!kAny) {
+                const Vec3v<K> ng =
+                    transform_normal<K>(d.shapes[shape_slot(kind)][i].world_to_object, normal);
+                hit.ng = select(got, ng, hit.ng);
+                hit.u = select(got, F(0.0f), hit.u);
+                hit.v = select(got, F(0.0f), hit.v);
+            }
+        }
+        if constexpr (kAny) {
+            occluded = occluded | got;
+            active = active & !got;
+            live = live & !got;
+            if (none(active)) return true;
+        } else {
+            tmax = select(got, t, tmax);
+            hit.t = select(got, t, hit.t);
+            hit.prim = select(got, vint<K>(std::int32_t(i)), hit.prim);
+            hit.kind = select(got, vint<K>(std::int32_t(kind)), hit.kind);
+        }
+    }
+    return false;
+}
+
+/// A coherent packet through the binary tree, every active lane tested at every node
+/// (Config::wide_packets = false, for measuring).
 template <int K, bool kAny>
 void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
                      vbool<K>& occluded, bvh::TraversalStats* stats) {
@@ -307,7 +382,7 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
     while (sp > 0) {
         const std::uint32_t index = stack[--sp];
         const bvh::Node& n = d.nodes[index];
-        const vbool<K> m = active & box_hit<K>(n, rays.org, rdir, rays.tmin, tmax);
+        const vbool<K> m = active & box_hit<K>(n.lo, n.hi, rays.org, rdir, rays.tmin, tmax);
         PIPS_STAT(stats, packet_steps, 1);
         PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
         PIPS_STAT(stats, active_lanes, std::uint64_t(count(m)));
@@ -318,51 +393,108 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
             stack[sp++] = right_first ? n.first + 1 : n.first;
             continue;
         }
-        const int prims = n.count();
-        PIPS_STAT(stats, prim_tests, std::uint64_t(prims) * std::uint64_t(count(m)));
-        vbool<K> live = m;
-        for (int j = 0; j < prims; ++j) {
-            const std::size_t i = n.first + std::size_t(j);
-            vbool<K> got;
-            F t;
-            if (n.kind() == PrimKind::triangle) {
-                tri.tmax = tmax;
-                const TriangleHit<K> h =
-                    intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
-                got = h.hit;
-                t = h.t;
-                if constexpr (!kAny) {
-                    hit.u = select(got, h.u, hit.u);
-                    hit.v = select(got, h.v, hit.v);
-                }
-            } else {
-                RayK<K> r = rays;
-                r.tmax = tmax;
-                const ShapeSpan<K> s = shape_span<K>(d, n.kind(), i, r);
-                Vec3v<K> normal;
-                got = live & first_crossing<K>(s, rays.tmin, tmax, t, normal);
-                if constexpr (!kAny) {
-                    const Vec3v<K> ng = transform_normal<K>(
-                        d.shapes[shape_slot(n.kind())][i].world_to_object, normal);
-                    hit.ng = select(got, ng, hit.ng);
-                    hit.u = select(got, F(0.0f), hit.u);
-                    hit.v = select(got, F(0.0f), hit.v);
-                }
-            }
-            if (none(got)) continue;
-            if constexpr (kAny) {
-                occluded = occluded | got;
-                active = active & !got;
-                live = live & !got;
-                if (none(active)) return;
-            } else {
-                tmax = select(got, t, tmax);
-                hit.t = select(got, t, hit.t);
-                hit.prim = select(got, vint<K>(std::int32_t(i)), hit.prim);
-                hit.kind = select(got, vint<K>(std::int32_t(n.kind())), hit.kind);
-            }
+        PIPS_STAT(stats, prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
+        if (leaf_packet<K, kAny>(d, n.first, n.count(), n.kind(), rays, tri, m, active, tmax, hit,
+                                 occluded))
+            return;
+    }
+}
+
+/// A coherent packet (one octant of directions) through the 8-wide tree. The packet's rays lie
+/// in a frustum: per axis, their origins span [omin, omax] and their reciprocal directions
+/// [rmin, rmax], so a child box's slab distances over all rays are bounded by the near plane's
+/// offset from the farthest origin and the far plane's from the nearest, times both extreme
+/// reciprocals. One 8-wide test of those bounds culls the children that no ray can hit, and
+/// orders the rest by the bound on their entry distance, as one ray would. Rounding is monotone,
+/// so the bounds hold for the rounded per-lane distances too: a child that some lane's own box
+/// test accepts always passes the frustum test. The lanes are tested one by one only at the
+/// leaves, by the primitive tests, which are exact. (Embree's coherent packet path traverses
+/// with a frustum too.)
+template <int K, bool kAny>
+void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
+                          vbool<K>& occluded, bvh::TraversalStats* stats) {
+    using F = vfloat<K>;
+    using F8 = vfloat<bvh::kWide>;
+    const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
+    TriangleRay<K> tri(rays);
+    tri.use_uniform_permutation(active);
+    F tmax = rays.tmax;
+    const Vec3 lead = lane(rays.dir, std::countr_zero(movemask(active)));
+    const F pinf(kInf), ninf(-kInf);
+    bool neg[3];
+    F8 near_org[3], far_org[3], rmin[3], rmax[3];
+    for (int k = 0; k < 3; ++k) {
+        neg[k] = lead[k] < 0;
+        const float omin = reduce_min(select(active, rays.org[k], pinf));
+        const float omax = reduce_max(select(active, rays.org[k], ninf));
+        near_org[k] = F8(neg[k] ? omin : omax);
+        far_org[k] = F8(neg[k] ? omax : omin);
+        rmin[k] = F8(reduce_min(select(active, rdir[k], pinf)));
+        rmax[k] = F8(reduce_max(select(active, rdir[k], ninf)));
+    }
+    const F8 tmin(reduce_min(select(active, rays.tmin, pinf)));
+    float far_bound = reduce_max(select(active, tmax, ninf));
+    struct Entry {
+        std::uint32_t child, meta;
+        float near;
+    };
+    Entry stack[bvh::kMaxDepth * bvh::kWide];
+    int sp = 0;
+    stack[sp++] = {0, 0, -kInf};
+    while (sp > 0) {
+        const Entry e = stack[--sp];
+        if (e.near > far_bound) continue;
+        if (e.meta != 0) {
+            const vbool<K> live = active & (tmax >= F(e.near));
+            if (none(live)) continue;
+            const int count = int(e.meta & 0xffu);
+            PIPS_STAT(stats, packet_steps, 1);
+            PIPS_STAT(stats, active_lanes, std::uint64_t(pips::count(live)));
+            PIPS_STAT(stats, prim_tests, std::uint64_t(count) * std::uint64_t(pips::count(live)));
+            if (leaf_packet<K, kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), rays, tri,
+                                     live, active, tmax, hit, occluded))
+                return;
+            if constexpr (!kAny) far_bound = reduce_max(select(active, tmax, ninf));
+            continue;
+        }
+        const bvh::WideNode& n = d.wide[e.child];
+        PIPS_STAT(stats, packet_steps, 1);
+        PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
+        PIPS_STAT(stats, active_lanes, std::uint64_t(count(active)));
+        const float* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
+        const float* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
+        F8 t_near = tmin, t_far(far_bound);
+        for (int k = 0; k < 3; ++k) {
+            const F8 a = load<bvh::kWide>(neg[k] ? hi[k] : lo[k]) - near_org[k];
+            const F8 b = load<bvh::kWide>(neg[k] ? lo[k] : hi[k]) - far_org[k];
+            t_near = max(t_near, min(a * rmin[k], a * rmax[k]));
+            t_far = min(t_far, max(b * rmin[k], b * rmax[k]));
+        }
+        std::uint32_t bits = movemask(t_near <= t_far * F8(kSlabRobust));
+        if (!bits) continue;
+        alignas(32) float dist[bvh::kWide];
+        store(dist, t_near);
+        // Push the hit children farthest first (insertion by distance), nearest on top.
+        const int base = sp;
+        while (bits) {
+            const int c = std::countr_zero(bits);
+            bits &= bits - 1;
+            Entry x{n.child[c], n.meta[c], dist[c]};
+            int k = sp++;
+            while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
+            stack[k] = x;
         }
     }
+}
+
+/// The packet traversal the Config asks for, from the root.
+template <int K, bool kAny>
+void trace_packet(const Data& d, const RayK<K>& rays, const vbool<K>& active, HitK<K>& hit,
+                  vbool<K>& occluded, bvh::TraversalStats* stats) {
+    if (d.config.wide_packets)
+        traverse_packet_wide<K, kAny>(d, rays, active, hit, occluded, stats);
+    else
+        traverse_packet<K, kAny>(d, rays, active, hit, occluded, stats);
 }
 
 /// Whether the active rays share one octant of directions. Packets that do not (incoherent rays,
@@ -379,38 +511,25 @@ bool coherent(const RayK<K>& rays, const vbool<K>& active) {
     return true;
 }
 
-/// finish_hit for a packet: triangle lanes gather their vertices and ids and get their normals
-/// in SIMD (the same arithmetic as finish_hit); the rare shape lanes go one by one.
+/// finish_hit for a packet: the leaf tests left every hit lane's unnormalized normal in hit.ng;
+/// the lanes normalize it together and gather their input ids (shape lanes, rare, one by one).
 template <int K>
 void finish_packet(const Data& d, HitK<K>& hit, const vbool<K>& found) {
     using I = vint<K>;
+    hit.ng = select(found, normalize(hit.ng), hit.ng);
     const vbool<K> tri = found & float_mask(hit.kind == I(std::int32_t(PrimKind::triangle)));
-    if (any(tri)) {
-        const I i = select(tri, hit.prim, I(0));
-        const Vec3v<K> a{gather(d.x0.data(), i, tri), gather(d.y0.data(), i, tri),
-                         gather(d.z0.data(), i, tri)};
-        const Vec3v<K> b{gather(d.x1.data(), i, tri), gather(d.y1.data(), i, tri),
-                         gather(d.z1.data(), i, tri)};
-        const Vec3v<K> c{gather(d.x2.data(), i, tri), gather(d.y2.data(), i, tri),
-                         gather(d.z2.data(), i, tri)};
-        hit.ng = select(tri, normalize(cross(b - a, c - a)), hit.ng);
-        hit.prim = select(tri, gather(d.triangle_id.data(), i, tri), hit.prim);
-    }
+    if (any(tri))
+        hit.prim =
+            select(tri, gather(d.triangle_id.data(), select(tri, hit.prim, I(0)), tri), hit.prim);
     const std::uint32_t shape_bits = movemask(found) & ~movemask(tri);
     if (shape_bits) {
-        alignas(64) float nx[K], ny[K], nz[K];
         alignas(64) std::int32_t prim[K], kind[K];
-        store(nx, hit.ng.x), store(ny, hit.ng.y), store(nz, hit.ng.z);
         store(prim, hit.prim), store(kind, hit.kind);
         for (std::uint32_t bits = shape_bits; bits; bits &= bits - 1) {
             const int l = std::countr_zero(bits);
-            Hit h;
-            h.kind = kind[l], h.prim = prim[l], h.ng = {nx[l], ny[l], nz[l]};
-            finish_hit(d, h);
-            prim[l] = h.prim, nx[l] = h.ng.x, ny[l] = h.ng.y, nz[l] = h.ng.z;
+            prim[l] = d.shape_id[shape_slot(PrimKind(kind[l]))][std::size_t(prim[l])];
         }
         hit.prim = load<K>(prim);
-        hit.ng = {load<K>(nx), load<K>(ny), load<K>(nz)};
     }
     hit.prim = select(found, hit.prim, I(-1));
 }
@@ -521,7 +640,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         report->mean_leaf_size = report->leaves ? double(in_leaves) / double(report->leaves) : 0;
     }
     d.nodes = std::move(tree.nodes);
-    if (d.config.wide_single_rays) d.wide = bvh::collapse_wide(d.nodes);
+    if (d.config.wide_single_rays || d.config.wide_packets) d.wide = bvh::collapse_wide(d.nodes);
     if (report)
         report->build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -575,7 +694,7 @@ HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
         return h;
     }
     vbool<K> unused = live & !live;
-    traverse_packet<K, false>(*data_, rays, live, h, unused, stats);
+    trace_packet<K, false>(*data_, rays, live, h, unused, stats);
     finish_packet<K>(*data_, h, float_mask(h.prim >= vint<K>(0)) & live);
     return h;
 }
@@ -599,7 +718,7 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
         return live & (load<K>(flags) == vfloat<K>(1.0f));
     }
     HitK<K> h = miss_hits<K>(rays.tmax);
-    traverse_packet<K, true>(*data_, rays, live, h, result, stats);
+    trace_packet<K, true>(*data_, rays, live, h, result, stats);
     return result;
 }
 

@@ -22,6 +22,12 @@ struct TriangleRay {
     /// axes as scalars, so vertex components are picked once per triangle instead of per lane;
     /// uniform_kz < 0 otherwise. Set by use_uniform_permutation.
     int uniform_kx = -1, uniform_ky = -1, uniform_kz = -1;
+    /// The origin permuted to (uniform_kx, uniform_ky, uniform_kz), when uniform_kz >= 0.
+    Vec3v<K> uniform_org;
+    /// Whether the active lanes also share their origin (camera rays do): the vertices'
+    /// offsets from it are then computed once, in scalar, and broadcast; the same numbers.
+    bool shared_origin = false;
+    Vec3 shared_org{0, 0, 0}; ///< that origin, permuted
 
     explicit TriangleRay(const RayK<K>& ray) : org(ray.org), tmin(ray.tmin), tmax(ray.tmax) {
         const Vec3v<K> a = abs(ray.dir);
@@ -42,6 +48,7 @@ struct TriangleRay {
     /// Looks for one permutation shared by the active lanes (see uniform_kz).
     void use_uniform_permutation(const vbool<K>& active) {
         uniform_kx = uniform_ky = uniform_kz = -1;
+        shared_origin = false;
         std::uint32_t bits = movemask(active);
         if (!bits) return;
         const int first = std::countr_zero(bits);
@@ -50,6 +57,12 @@ struct TriangleRay {
             float_mask((kx == vint<K>(x)) & (ky == vint<K>(y)) & (kz == vint<K>(z)));
         if ((movemask(same) & bits) != bits) return;
         uniform_kx = x, uniform_ky = y, uniform_kz = z;
+        uniform_org = {org[x], org[y], org[z]};
+        shared_org = lane(uniform_org, first);
+        const vbool<K> same_org = (uniform_org.x == vfloat<K>(shared_org.x)) &
+                                  (uniform_org.y == vfloat<K>(shared_org.y)) &
+                                  (uniform_org.z == vfloat<K>(shared_org.z));
+        shared_origin = (movemask(same_org) & bits) == bits;
     }
 
     /// v[k] per lane, k in {0, 1, 2}.
@@ -116,7 +129,9 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
                          (ts > tmin * adet) & (ts <= tmax * adet);
     // Most tests miss: the division is paid only when some lane hits (miss lanes' t, u, v are
     // unspecified).
-    if (none(hit)) return {hit, zero, zero, zero};
+    if constexpr (K == 1) {
+        if (none(hit)) return {hit, zero, zero, zero};
+    }
     const F inv_det = F(1.0f) / det;
     return {hit, t_scaled * inv_det, v * inv_det, w * inv_det};
 }
@@ -139,6 +154,24 @@ inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>
     };
     return watertight_hit<K>(permuted(v0), permuted(v1), permuted(v2), r.sx, r.sy, r.sz, r.tmin,
                              r.tmax, active);
+}
+
+/// K rays sharing one permutation (r.uniform_kz >= 0) against one triangle whose coordinates
+/// are given already permuted: a = (v0[kx], v0[ky], v0[kz]) and so on. The caller picks the
+/// permuted coordinate arrays once for many triangles.
+template <int K>
+inline TriangleHit<K> intersect_triangle_permuted(const TriangleRay<K>& r, const vbool<K>& active,
+                                                  const Vec3& a, const Vec3& b, const Vec3& c) {
+    if (r.shared_origin) {
+        const Vec3& s = r.shared_org;
+        return watertight_hit<K>(Vec3v<K>(a - s), Vec3v<K>(b - s), Vec3v<K>(c - s), r.sx, r.sy,
+                                 r.sz, r.tmin, r.tmax, active);
+    }
+    const Vec3v<K>& o = r.uniform_org;
+    using F = vfloat<K>;
+    return watertight_hit<K>(
+        {F(a.x) - o.x, F(a.y) - o.y, F(a.z) - o.z}, {F(b.x) - o.x, F(b.y) - o.y, F(b.z) - o.z},
+        {F(c.x) - o.x, F(c.y) - o.y, F(c.z) - o.z}, r.sx, r.sy, r.sz, r.tmin, r.tmax, active);
 }
 
 /// One ray against K triangles given as SoA coordinates (x[i], y[i], z[i] for each vertex):

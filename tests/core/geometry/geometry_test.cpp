@@ -108,12 +108,26 @@ TEMPLATE_LIST_TEST_CASE("packet kernels equal the single-ray kernel lane by lane
                         "[geometry][traversal]", PacketWidths) {
     constexpr int K = TestType::value;
     const GeometryInput in = random_scene(9, 300, 8);
-    const Geometry g = Geometry::build(in);
-    // Coherent packets (a pinhole grid) and incoherent ones (random rays).
+    const bool wide = GENERATE(true, false);
+    INFO((wide ? "8-wide frustum" : "binary") << " packet traversal");
+    bvh::Config config;
+    config.wide_packets = wide;
+    const Geometry g = Geometry::build(in, config);
+    // Coherent packets (a pinhole grid: one origin), incoherent ones (random rays), coherent
+    // ones with K origins (a grid of origins aimed at one point, as shadow rays to a light are),
+    // and axis-parallel packets on the grid lines x, y = k / 16, where boxes share faces.
     std::vector<Ray> rays = random_rays(91, 100000);
     for (int y = 0; y < 128; ++y)
         for (int x = 0; x < 128; ++x)
             rays.push_back({{0, 0, 4}, {(x - 64) / 64.0f, (y - 64) / 64.0f, -2.0f}, 0.0f, kInf});
+    for (int y = 0; y < 128; ++y)
+        for (int x = 0; x < 128; ++x) {
+            const Vec3 o{(x - 64) / 48.0f, (y - 64) / 48.0f, -3.0f};
+            rays.push_back({o, Vec3{0.3f, -0.2f, 5.0f} - o, 0.0f, 1.0f});
+        }
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            rays.push_back({{(x - 32) / 16.0f, (y - 32) / 16.0f, 3.0f}, {0, 0, -1}, 0.0f, kInf});
     RayStream stream;
     for (const Ray& r : rays) stream.push(r);
     int mismatches = 0;
