@@ -96,6 +96,22 @@ inline std::uint32_t movemask(const xsimd::batch_bool<float, A>& m) {
     }
 }
 
+/// The mask with lane i set where bit i of bits is: the inverse of movemask.
+template <int K>
+inline vbool<K> lane_mask(std::uint32_t bits) {
+    if constexpr (K == 1) {
+        return (bits & 1u) != 0;
+    } else if constexpr (K == 16) { // AVX-512: the mask register itself
+        return vbool<K>(__mmask16(bits));
+    } else {
+        alignas(64) static constexpr std::int32_t kBit[16] = {
+            1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768};
+        static_assert(K <= 16);
+        const vint<K> bit = vint<K>::load_aligned(kBit);
+        return xsimd::bool_cast((vint<K>(std::int32_t(bits)) & bit) == bit);
+    }
+}
+
 /// Number of set lanes.
 template <class M>
 inline int count(const M& m) {

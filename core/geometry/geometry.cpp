@@ -37,6 +37,9 @@ struct Geometry::Data {
     std::vector<bvh::Node> nodes;    ///< the binary tree: packets
     std::vector<bvh::WideNode> wide; ///< the same tree collapsed 8-wide: single rays
     AlignedVector<float> x0, y0, z0, x1, y1, z1, x2, y2, z2; // triangles in leaf order, padded
+    /// Each triangle's unnormalized geometric normal (v1 - v0) x (v2 - v0), in leaf order: a hit
+    /// takes three numbers instead of computing it from nine.
+    std::vector<Vec3> normal;
     std::vector<std::int32_t> triangle_id;
     std::vector<ShapeData> shapes[3]; // sphere, cylinder, box, in leaf order
     std::vector<std::int32_t> shape_id[3];
@@ -208,53 +211,83 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
     const F ox(ray.org.x), oy(ray.org.y), oz(ray.org.z);
     const F rx(rdir.x), ry(rdir.y), rz(rdir.z);
     const F tmin(ray.tmin);
+    // Offsets (in floats) of the near and far plane arrays of each axis in a WideNode, whose
+    // planes are lo_x, lo_y, lo_z, hi_x, hi_y, hi_z at 0, 8, ..., 40.
+    constexpr int kLo = 0, kHi = 3 * bvh::kWide;
+    // The sign is rdir's: a direction of -0 has a negative reciprocal (safe_rcp1).
+    const bool nx = std::signbit(ray.dir.x), ny = std::signbit(ray.dir.y),
+               nz = std::signbit(ray.dir.z);
+    const int near_x = nx ? kHi : kLo, far_x = nx ? kLo : kHi;
+    const int near_y = (ny ? kHi : kLo) + bvh::kWide, far_y = (ny ? kLo : kHi) + bvh::kWide;
+    const int near_z = (nz ? kHi : kLo) + 2 * bvh::kWide, far_z = (nz ? kLo : kHi) + 2 * bvh::kWide;
     struct Entry {
         std::uint32_t child, meta;
         float near;
     };
     Entry stack[bvh::kMaxDepth * bvh::kWide];
     int sp = 0;
-    stack[sp++] = {0, 0, ray.tmin};
     bool found = false;
-    while (sp > 0) {
-        const Entry e = stack[--sp];
-        if (e.near > ray.tmax) continue;
-        if (e.meta != 0) {
-            const int count = int(e.meta & 0xffu);
+    // The node in hand stays in registers; only the children not taken next go on the stack,
+    // and the common cases (one or two children hit) need no sorting.
+    Entry cur{0, 0, ray.tmin};
+    for (;;) {
+        if (cur.meta != 0) {
+            const int count = int(cur.meta & 0xffu);
             PIPS_STAT(stats, prim_tests, std::uint64_t(count));
-            if (leaf_hit1<kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), ray, tri,
+            if (leaf_hit1<kAny>(d, cur.child, count, PrimKind((cur.meta >> 8) & 0xffu), ray, tri,
                                 hit)) {
                 if constexpr (kAny) return true;
                 found = true;
             }
-            continue;
+        } else {
+            const bvh::WideNode& n = d.wide[cur.child];
+            PIPS_STAT(stats, node_visits, 1);
+            // The near plane of each axis is the one the ray's direction meets first (lo for a
+            // positive component), so no per-child min/max of the two slab distances is needed.
+            const float* planes = reinterpret_cast<const float*>(&n);
+            const F near = max(max((load<bvh::kWide>(planes + near_x) - ox) * rx,
+                                   (load<bvh::kWide>(planes + near_y) - oy) * ry),
+                               max((load<bvh::kWide>(planes + near_z) - oz) * rz, tmin));
+            const F far = min(min((load<bvh::kWide>(planes + far_x) - ox) * rx,
+                                  (load<bvh::kWide>(planes + far_y) - oy) * ry),
+                              min((load<bvh::kWide>(planes + far_z) - oz) * rz, F(ray.tmax)));
+            std::uint32_t bits = movemask(near <= far * F(kSlabRobust));
+            if (bits) {
+                alignas(32) float dist[bvh::kWide];
+                store(dist, near);
+                int c = std::countr_zero(bits);
+                bits &= bits - 1;
+                cur = {n.child[c], n.meta[c], dist[c]};
+                if (!bits) continue; // one child hit: go straight on
+                c = std::countr_zero(bits);
+                bits &= bits - 1;
+                Entry other{n.child[c], n.meta[c], dist[c]};
+                if (other.near < cur.near) std::swap(other, cur);
+                if (!bits) { // two: the nearer next, the other on the stack
+                    stack[sp++] = other;
+                    continue;
+                }
+                // More: push all but the nearest, farthest first (insertion by distance).
+                const int base = sp;
+                stack[sp++] = other;
+                do {
+                    c = std::countr_zero(bits);
+                    bits &= bits - 1;
+                    Entry x{n.child[c], n.meta[c], dist[c]};
+                    if (x.near < cur.near) std::swap(x, cur);
+                    int k = sp++;
+                    while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
+                    stack[k] = x;
+                } while (bits);
+                continue;
+            }
         }
-        const bvh::WideNode& n = d.wide[e.child];
-        PIPS_STAT(stats, node_visits, 1);
-        const F t0x = (load<bvh::kWide>(n.lo_x) - ox) * rx,
-                t1x = (load<bvh::kWide>(n.hi_x) - ox) * rx;
-        const F t0y = (load<bvh::kWide>(n.lo_y) - oy) * ry,
-                t1y = (load<bvh::kWide>(n.hi_y) - oy) * ry;
-        const F t0z = (load<bvh::kWide>(n.lo_z) - oz) * rz,
-                t1z = (load<bvh::kWide>(n.hi_z) - oz) * rz;
-        const F near = max(max(min(t0x, t1x), min(t0y, t1y)), max(min(t0z, t1z), tmin));
-        const F far = min(min(max(t0x, t1x), max(t0y, t1y)), min(max(t0z, t1z), F(ray.tmax)));
-        std::uint32_t bits = movemask(near <= far * F(kSlabRobust));
-        if (!bits) continue;
-        alignas(32) float dist[bvh::kWide];
-        store(dist, near);
-        // Push the hit children farthest first (insertion by distance), nearest on top.
-        const int base = sp;
-        while (bits) {
-            const int c = std::countr_zero(bits);
-            bits &= bits - 1;
-            Entry x{n.child[c], n.meta[c], dist[c]};
-            int k = sp++;
-            while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
-            stack[k] = x;
-        }
+        // Pop the next entry that may still be nearer than the closest hit.
+        do {
+            if (sp == 0) return found;
+            cur = stack[--sp];
+        } while (cur.near > ray.tmax);
     }
-    return found;
 }
 
 /// The single-ray traversal the Config asks for, from the root.
@@ -279,7 +312,7 @@ void finish_hit(const Data& d, Hit& h) {
     if (h.prim < 0) return;
     const auto i = std::size_t(h.prim);
     if (PrimKind(h.kind) == PrimKind::triangle) {
-        h.ng = cross(d.v1(i) - d.v0(i), d.v2(i) - d.v0(i));
+        h.ng = d.normal[i];
         h.prim = d.triangle_id[i];
     } else {
         h.prim = d.shape_id[shape_slot(PrimKind(h.kind))][i];
@@ -327,10 +360,7 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
             if constexpr (!kAny) {
                 hit.u = select(got, h.u, hit.u);
                 hit.v = select(got, h.v, hit.v);
-                // The unnormalized normal now, from the vertices at hand (as finish_hit does),
-                // rather than gathering nine coordinates per lane at the end.
-                const Vec3 a = d.v0(i);
-                hit.ng = select(got, Vec3v<K>(cross(d.v1(i) - a, d.v2(i) - a)), hit.ng);
+                hit.ng = select(got, Vec3v<K>(d.normal[i]), hit.ng);
             }
         } else {
             RayK<K> r = rays;
@@ -407,9 +437,12 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
 /// reciprocals. One 8-wide test of those bounds culls the children that no ray can hit, and
 /// orders the rest by the bound on their entry distance, as one ray would. Rounding is monotone,
 /// so the bounds hold for the rounded per-lane distances too: a child that some lane's own box
-/// test accepts always passes the frustum test. The lanes are tested one by one only at the
-/// leaves, by the primitive tests, which are exact. (Embree's coherent packet path traverses
-/// with a frustum too.)
+/// test accepts always passes the frustum test. Lanes are tested one by one only at leaves: a
+/// leaf child is pushed with the lanes whose own box test accepts it, and only those lanes test
+/// its primitives. (Testing the lanes at inner children too cost more than it saved: 0.8x on
+/// the card pile's camera rays; without the test at leaves, the loose frustum of shadow rays
+/// from spread origins tested 60 triangles per ray on the 1M-triangle pile instead of ~15.)
+/// Embree's coherent packet path traverses with a frustum too.
 template <int K, bool kAny>
 void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
                           vbool<K>& occluded, bvh::TraversalStats* stats) {
@@ -419,14 +452,18 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
     TriangleRay<K> tri(rays);
     tri.use_uniform_permutation(active);
     F tmax = rays.tmax;
-    const Vec3 lead = lane(rays.dir, std::countr_zero(movemask(active)));
+    const int first = std::countr_zero(movemask(active));
+    const Vec3 lead = lane(rays.dir, first), lead_org = lane(rays.org, first);
     const F pinf(kInf), ninf(-kInf);
     bool neg[3];
     F8 near_org[3], far_org[3], rmin[3], rmax[3];
     for (int k = 0; k < 3; ++k) {
-        neg[k] = lead[k] < 0;
-        const float omin = reduce_min(select(active, rays.org[k], pinf));
-        const float omax = reduce_max(select(active, rays.org[k], ninf));
+        neg[k] = std::signbit(lead[k]); // rdir's sign, as coherent() groups the lanes
+        // Camera packets share one origin: no reductions needed.
+        const float omin =
+            tri.shared_origin ? lead_org[k] : reduce_min(select(active, rays.org[k], pinf));
+        const float omax =
+            tri.shared_origin ? lead_org[k] : reduce_max(select(active, rays.org[k], ninf));
         near_org[k] = F8(neg[k] ? omin : omax);
         far_org[k] = F8(neg[k] ? omax : omin);
         rmin[k] = F8(reduce_min(select(active, rdir[k], pinf)));
@@ -437,15 +474,16 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
     struct Entry {
         std::uint32_t child, meta;
         float near;
+        std::uint32_t lanes; ///< the lanes whose own box test accepted the child
     };
     Entry stack[bvh::kMaxDepth * bvh::kWide];
     int sp = 0;
-    stack[sp++] = {0, 0, -kInf};
+    stack[sp++] = {0, 0, -kInf, movemask(active)};
     while (sp > 0) {
         const Entry e = stack[--sp];
         if (e.near > far_bound) continue;
         if (e.meta != 0) {
-            const vbool<K> live = active & (tmax >= F(e.near));
+            const vbool<K> live = active & lane_mask<K>(e.lanes) & (tmax >= F(e.near));
             if (none(live)) continue;
             const int count = int(e.meta & 0xffu);
             PIPS_STAT(stats, packet_steps, 1);
@@ -479,7 +517,14 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
         while (bits) {
             const int c = std::countr_zero(bits);
             bits &= bits - 1;
-            Entry x{n.child[c], n.meta[c], dist[c]};
+            std::uint32_t lanes = e.lanes;
+            if (n.meta[c] != 0) { // a leaf: its lanes, so no lane tests primitives it cannot reach
+                const float clo[3] = {n.lo_x[c], n.lo_y[c], n.lo_z[c]};
+                const float chi[3] = {n.hi_x[c], n.hi_y[c], n.hi_z[c]};
+                lanes &= movemask(active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax));
+                if (!lanes) continue;
+            }
+            Entry x{n.child[c], n.meta[c], dist[c], lanes};
             int k = sp++;
             while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
             stack[k] = x;
@@ -505,7 +550,9 @@ bool coherent(const RayK<K>& rays, const vbool<K>& active) {
     const std::uint32_t live = movemask(active);
     const int lead = std::countr_zero(live);
     for (int k = 0; k < 3; ++k) {
-        const std::uint32_t neg = movemask(rays.dir[k] < vfloat<K>(0.0f)) & live;
+        // The sign bit, as safe_rcp keeps it: -0 counts as negative.
+        const std::uint32_t neg =
+            movemask(copysign(vfloat<K>(1.0f), rays.dir[k]) < vfloat<K>(0.0f)) & live;
         if (neg != ((neg >> lead) & 1u ? live : 0u)) return false;
     }
     return true;
@@ -585,6 +632,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
     for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
         a->reserve(n_tri);
     d.triangle_id.reserve(input.triangles.size());
+    d.normal.reserve(input.triangles.size());
     // Lay the primitives out in leaf order, per kind, and point each leaf at its kind array.
     for (bvh::Node& n : tree.nodes) {
         if (!n.is_leaf()) continue;
@@ -599,6 +647,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
                 d.x1.push_back(t.v1.x), d.y1.push_back(t.v1.y), d.z1.push_back(t.v1.z);
                 d.x2.push_back(t.v2.x), d.y2.push_back(t.v2.y), d.z2.push_back(t.v2.z);
                 d.triangle_id.push_back(std::int32_t(id));
+                d.normal.push_back(cross(t.v1 - t.v0, t.v2 - t.v0));
             }
         } else {
             const int slot = shape_slot(kind);

@@ -42,6 +42,8 @@ TEMPLATE_LIST_TEST_CASE("movemask, any, all, none and count follow the lanes", "
         CHECK(none(m) == (bits == 0));
         CHECK(count(m) == std::popcount(bits));
         for (int l = 0; l < K; ++l) CHECK(lane(m, l) == bool((bits >> l) & 1u));
+        CHECK(movemask(lane_mask<K>(bits)) == bits);
+        for (int l = 0; l < K; ++l) CHECK(lane(lane_mask<K>(bits), l) == bool((bits >> l) & 1u));
     }
 }
 

@@ -125,9 +125,13 @@ TEMPLATE_LIST_TEST_CASE("packet kernels equal the single-ray kernel lane by lane
             const Vec3 o{(x - 64) / 48.0f, (y - 64) / 48.0f, -3.0f};
             rays.push_back({o, Vec3{0.3f, -0.2f, 5.0f} - o, 0.0f, 1.0f});
         }
+    // Half of them with -0 components: their reciprocals are -inf-like, their octant negative.
     for (int y = 0; y < 64; ++y)
-        for (int x = 0; x < 64; ++x)
-            rays.push_back({{(x - 32) / 16.0f, (y - 32) / 16.0f, 3.0f}, {0, 0, -1}, 0.0f, kInf});
+        for (int x = 0; x < 64; ++x) {
+            const float zero = (x / 2 + y) % 2 ? -0.0f : 0.0f;
+            rays.push_back(
+                {{(x - 32) / 16.0f, (y - 32) / 16.0f, 3.0f}, {zero, zero, -1}, 0.0f, kInf});
+        }
     RayStream stream;
     for (const Ray& r : rays) stream.push(r);
     int mismatches = 0;
