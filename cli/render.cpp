@@ -1,9 +1,12 @@
-// pips render: render a built-in scene to PNG, EXR and/or PPM files.
+// pips render: render a built-in scene with the adaptive sampler to PNG, EXR and/or PPM files.
+
+#include "core/render/render.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -14,7 +17,7 @@
 #include "cli/output_paths.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
-#include "core/render/whitted.h"
+#include "core/io/atomic_file.h"
 #include "scene/builtin.h"
 
 namespace pips::cli {
@@ -26,19 +29,75 @@ struct RenderOptions {
     std::vector<std::string> outputs;
     int width = 640;
     int height = 480;
-    int spp = 4;
+    int spp = 0; ///< shorthand: spp_min = spp_max = spp (stratified)
+    int spp_min = 1;
+    int spp_max = 64;
+    std::vector<float> contrast = {0.4f, 0.3f, 0.6f};
+    std::uint64_t seed = 0;
     int depth = 4;
     int threads = 0;
     std::vector<std::string> aovs;
+    std::string preview;
+    std::string stats_json;
     bool list = false;
     bool quiet = false;
 };
 
-int run_render(const RenderOptions& o) {
+/// A CLI usage error (exit 2) for settings CLI11 cannot check alone, before any work.
+[[noreturn]] void bad_setting(const std::string& what) {
+    throw CLI::ValidationError("render", what);
+}
+
+std::string json_number(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return buf;
+}
+
+void write_stats_json(const std::string& path, const std::string& scene, const RenderOptions& o,
+                      const RenderReport& r, int threads) {
+    const std::uint64_t total = r.camera_rays + r.shadow_rays + r.reflection_rays;
+    std::string j = "{\n";
+    j += "  \"scene\": \"" + scene + "\",\n";
+    j += "  \"width\": " + std::to_string(o.width) + ",\n";
+    j += "  \"height\": " + std::to_string(o.height) + ",\n";
+    j += "  \"threads\": " + std::to_string(threads) + ",\n";
+    j += "  \"seconds\": " + json_number(r.seconds) + ",\n";
+    j += "  \"rays\": {\"camera\": " + std::to_string(r.camera_rays) +
+         ", \"shadow\": " + std::to_string(r.shadow_rays) +
+         ", \"reflection\": " + std::to_string(r.reflection_rays) +
+         ", \"refraction\": 0, \"total\": " + std::to_string(total) + "},\n";
+    j += "  \"samples_per_pixel\": {\"mean\": " + json_number(r.mean_spp) +
+         ", \"max\": " + std::to_string(r.max_spp) + "},\n";
+    j += "  \"levels\": " + std::to_string(r.levels) + "\n}\n";
+    write_atomically(path, [&](const std::string& temp) {
+        std::ofstream out(temp, std::ios::binary);
+        out << j;
+        if (!out.flush()) throw Error("cannot write '" + path + "'");
+    });
+}
+
+int run_render(RenderOptions o) {
     if (o.list) {
         for (const std::string& name : scene::builtin_names())
             std::cout << name << "  " << scene::builtin_summary(name) << "\n";
         return 0;
+    }
+    RenderSettings settings;
+    if (o.spp > 0) o.spp_min = o.spp_max = o.spp;
+    settings.sampling.width = o.width;
+    settings.sampling.height = o.height;
+    settings.sampling.spp_min = o.spp_min;
+    settings.sampling.spp_max = o.spp_max;
+    if (o.contrast.size() != 3) bad_setting("--contrast takes three thresholds R,G,B");
+    settings.sampling.contrast = {o.contrast[0], o.contrast[1], o.contrast[2]};
+    settings.sampling.seed = o.seed;
+    settings.max_depth = o.depth;
+    settings.aovs = o.aovs;
+    try {
+        check_adaptive_settings(settings.sampling);
+    } catch (const Error& e) {
+        bad_setting(e.what());
     }
     const std::string name = o.scene.empty() ? scene::builtin_names().front() : o.scene;
     std::vector<std::string> outputs = o.outputs;
@@ -48,34 +107,37 @@ int run_render(const RenderOptions& o) {
     }
     const World world = scene::builtin_scene(name);
 
-    WhittedSettings settings;
-    settings.width = o.width;
-    settings.height = o.height;
-    settings.samples_per_side = int(std::lround(std::sqrt(double(o.spp))));
-    settings.max_depth = o.depth;
-    settings.aovs = o.aovs;
-
     std::unique_ptr<tbb::global_control> limit;
     if (o.threads > 0)
         limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       std::size_t(o.threads));
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
 
-    RenderStats stats;
-    const Image image = render_whitted(world, settings, &stats);
+    LevelImage preview;
+    if (!o.preview.empty())
+        preview = [&](int level, int levels, const Image& image) {
+            write_image(image, o.preview);
+            if (!o.quiet)
+                std::fprintf(stderr, "pips render: preview level %d of %d\n", level + 1, levels);
+        };
+    RenderReport report;
+    const Image image = render(world, settings, &report, preview);
     for (const std::string& path : outputs) {
         write_image(image, path);
         std::cout << path << "\n";
     }
+    if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads);
     if (!o.quiet) {
-        const double rays = double(stats.camera_rays + stats.shadow_rays + stats.reflection_rays);
+        const double rays =
+            double(report.camera_rays + report.shadow_rays + report.reflection_rays);
         std::fprintf(stderr,
-                     "pips render: %s %dx%d, %d spp, %d thread%s: %.3f s, %.2f Mrays/s "
-                     "(camera %llu, shadow %llu, reflection %llu)\n",
-                     name.c_str(), o.width, o.height, o.spp, threads, threads == 1 ? "" : "s",
-                     stats.seconds, rays / stats.seconds * 1e-6,
-                     (unsigned long long)stats.camera_rays, (unsigned long long)stats.shadow_rays,
-                     (unsigned long long)stats.reflection_rays);
+                     "pips render: %s %dx%d, %d-%d spp (mean %.2f, max %u), %d thread%s: %.3f s, "
+                     "%.2f Mrays/s (camera %llu, shadow %llu, reflection %llu)\n",
+                     name.c_str(), o.width, o.height, o.spp_min, o.spp_max, report.mean_spp,
+                     report.max_spp, threads, threads == 1 ? "" : "s", report.seconds,
+                     rays / report.seconds * 1e-6, (unsigned long long)report.camera_rays,
+                     (unsigned long long)report.shadow_rays,
+                     (unsigned long long)report.reflection_rays);
     }
     return 0;
 }
@@ -98,25 +160,42 @@ Run add_render(CLI::App& app) {
     cmd->add_option("-H,--height", o->height, "Image height in pixels")
         ->check(CLI::Range(1, 16384))
         ->capture_default_str();
-    cmd->add_option("--spp", o->spp, "Samples per pixel on a regular grid (a square: 1, 4, 9, ...)")
-        ->check(CLI::Validator(
-            [](std::string& s) -> std::string {
-                const int n = std::stoi(s);
-                const int r = int(std::lround(std::sqrt(double(n))));
-                if (n < 1 || r * r != n || n > 1024)
-                    return "--spp must be a square from 1 to 1024, got " + s;
-                return {};
-            },
-            "SQUARE"))
+    auto power_of_4 = CLI::Validator(
+        [](std::string& v) -> std::string {
+            const int n = std::stoi(v);
+            for (int p = 1; p <= 1024; p *= 4)
+                if (n == p) return {};
+            return "must be 1, 4, 16, 64, 256 or 1024, got " + v;
+        },
+        "N");
+    cmd->add_option("--spp", o->spp,
+                    "Stratified sampling: exactly N samples in every pixel (sets --spp-min and "
+                    "--spp-max to N)")
+        ->check(power_of_4);
+    cmd->add_option("--spp-min", o->spp_min, "Samples every pixel gets")
+        ->check(power_of_4)
         ->capture_default_str();
+    cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds (adaptive refinement)")
+        ->check(power_of_4)
+        ->capture_default_str();
+    cmd->add_option("--contrast", o->contrast,
+                    "Split thresholds R,G,B of Mitchell's contrast, each in (0, 1]")
+        ->delimiter(',')
+        ->expected(3)
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Seed of the sample positions")->capture_default_str();
+    cmd->add_option("--preview", o->preview,
+                    "Write the image after every refinement level to FILE, coarse to fine")
+        ->check(output_path_validator());
+    cmd->add_option("--stats-json", o->stats_json, "Write time, rays and samples to FILE (JSON)");
     cmd->add_option("--depth", o->depth, "Maximum mirror bounces")
         ->check(CLI::Range(0, 64))
         ->capture_default_str();
     cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
-    cmd->add_option("--aov", o->aovs, "Extra EXR channel: depth, normal (repeatable)")
-        ->check(CLI::IsMember(whitted_aov_names()));
+    cmd->add_option("--aov", o->aovs, "Extra EXR channel: spp, depth, normal (repeatable)")
+        ->check(CLI::IsMember(render_aov_names()));
     cmd->add_flag("--list", o->list, "List the built-in scenes and exit");
     cmd->add_flag("-q,--quiet", o->quiet, "No statistics line on stderr");
     return [o] { return run_render(*o); };

@@ -17,13 +17,14 @@ namespace {
 
 constexpr int kTile = 16;
 
-struct Counters {
-    std::uint64_t shadow = 0;
-    std::uint64_t reflection = 0;
-};
+using Counters = WhittedCounters;
 
-Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counters& counters) {
-    const Hit hit = world.geometry.intersect1(ray);
+Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counters& counters);
+
+} // namespace
+
+Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int depth, int max_depth,
+                       WhittedCounters& counters) {
     if (hit.prim < 0) return world.background;
     const Material& m = world.materials[std::size_t(world.material_of(hit))];
     // The geometric normal, turned toward the viewer: both faces of a surface are lit.
@@ -52,6 +53,13 @@ Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counter
             m.specular * shade(world, Ray{origin, d, 0.0f, kInf}, depth + 1, max_depth, counters);
     }
     return colour;
+}
+
+namespace {
+
+Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counters& counters) {
+    return whitted_shade_hit(world, ray, world.geometry.intersect1(ray), depth, max_depth,
+                             counters);
 }
 
 } // namespace

@@ -26,6 +26,18 @@ struct RenderStats {
     double seconds = 0.0;
 };
 
+/// Secondary rays a shading call traced.
+struct WhittedCounters {
+    std::uint64_t shadow = 0;
+    std::uint64_t reflection = 0;
+};
+
+/// What a ray that found `hit` (prim < 0: nothing) sees: emission, ambient, Phong from the
+/// point lights with hard shadows, and mirror reflection down to max_depth bounces (secondary
+/// rays one at a time).
+Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int depth, int max_depth,
+                       WhittedCounters& counters);
+
 /// The AOV names render_whitted accepts.
 const std::vector<std::string>& whitted_aov_names();
 

@@ -1,0 +1,344 @@
+#include "core/render/adaptive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <string>
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/render/sample_hash.h"
+
+namespace pips {
+
+namespace {
+
+constexpr int kMaxDepth = 5; ///< 4^5 = 1024 samples per pixel: regions of 1/32 pixel
+constexpr int kBlock = 4;    ///< samples are batched in 4x4 blocks of cells
+
+/// A region's sample: where it is and what it saw. `region` marks the cells of a pixel's grid
+/// that are regions of the grid's depth (the others repeat a coarser region); `split` is the
+/// level's decision.
+struct Cell {
+    Vec3 colour{0, 0, 0};
+    float x = 0, y = 0;
+    bool region = false;
+    bool split = false;
+};
+
+int log4_of(int n) {
+    for (int k = 0, p = 1; k <= kMaxDepth; ++k, p *= 4)
+        if (p == n) return k;
+    return -1;
+}
+
+int ceil_log2(int n) {
+    int k = 0;
+    while ((1 << k) < n) ++k;
+    return k;
+}
+
+/// lo + u * extent, kept inside [lo, lo + extent) where rounding would reach the far end.
+float jitter(float lo, float extent, float u) {
+    const float end = lo + extent;
+    const float p = lo + u * extent;
+    return p < end ? p : std::nextafter(end, lo);
+}
+
+/// Whether the colours differ by Mitchell's contrast above the threshold in some channel.
+bool diverges(const Vec3* colours, int n, const Vec3& threshold) {
+    for (int k = 0; k < 3; ++k) {
+        float lo = colours[0][k], hi = colours[0][k];
+        for (int i = 1; i < n; ++i)
+            lo = std::min(lo, colours[i][k]), hi = std::max(hi, colours[i][k]);
+        const float sum = hi + lo;
+        if (sum > 0.0f && (hi - lo) > threshold[k] * sum) return true;
+    }
+    return false;
+}
+
+/// A batch of samples to shade: positions, and for each where its colour goes (a cell, or
+/// nowhere) and how it changes its pixel's area-weighted sum (weight times the difference from
+/// the colour of the region it replaces).
+struct Batch {
+    struct Target {
+        Cell* cell;        ///< may be null (the last depth keeps no cells)
+        std::size_t pixel; ///< for the sum; unused when weight is 0
+        double weight;     ///< the sample's share of its pixel's area, 0 above pixel size
+        Vec3 replaced;     ///< the colour the sample's region had before the split
+    };
+    std::vector<float> x, y;
+    std::vector<Target> target;
+    std::vector<Vec3> colour;
+
+    void add(float px, float py, const Target& t) {
+        x.push_back(px), y.push_back(py), target.push_back(t);
+    }
+    /// Shades the batch and stores the colours; sums and counts are per pixel, row-major.
+    void shade(const ShadeSamples& shade_samples, double* sums, std::uint32_t* counts) {
+        colour.resize(x.size());
+        if (!x.empty()) shade_samples(x.data(), y.data(), x.size(), colour.data());
+        for (std::size_t i = 0; i < target.size(); ++i) {
+            const Target& t = target[i];
+            if (t.cell) t.cell->colour = colour[i];
+            if (t.weight == 0.0) continue;
+            for (int k = 0; k < 3; ++k)
+                sums[3 * t.pixel + std::size_t(k)] +=
+                    t.weight * (double(colour[i][k]) - double(t.replaced[k]));
+            ++counts[t.pixel];
+        }
+    }
+};
+
+/// Runs body(cx, cy) for every cell of a gw x gh grid, in parallel over tiles and within a tile
+/// in 4x4 blocks, then finish(batch) once per tile.
+template <class Body, class Finish>
+void for_cells(int gw, int gh, int tile_size, Body&& body, Finish&& finish) {
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(0, gh, tile_size, 0, gw, tile_size),
+        [&](const tbb::blocked_range2d<int>& tile) {
+            Batch batch;
+            for (int by = tile.rows().begin(); by < tile.rows().end(); by += kBlock)
+                for (int bx = tile.cols().begin(); bx < tile.cols().end(); bx += kBlock)
+                    for (int cy = by; cy < std::min(by + kBlock, tile.rows().end()); ++cy)
+                        for (int cx = bx; cx < std::min(bx + kBlock, tile.cols().end()); ++cx)
+                            body(cx, cy, batch);
+            finish(batch);
+        },
+        tbb::simple_partitioner());
+}
+
+} // namespace
+
+void check_adaptive_settings(const AdaptiveSettings& s) {
+    if (s.width < 1 || s.height < 1)
+        throw Error("image size must be at least 1x1, got " + std::to_string(s.width) + "x" +
+                    std::to_string(s.height));
+    if (log4_of(s.spp_min) < 0)
+        throw Error("minimum samples per pixel must be 1, 4, 16, 64, 256 or 1024, got " +
+                    std::to_string(s.spp_min));
+    if (log4_of(s.spp_max) < 0)
+        throw Error("maximum samples per pixel must be 1, 4, 16, 64, 256 or 1024, got " +
+                    std::to_string(s.spp_max));
+    if (s.spp_min > s.spp_max)
+        throw Error("minimum samples per pixel (" + std::to_string(s.spp_min) +
+                    ") exceeds the maximum (" + std::to_string(s.spp_max) + ")");
+    if (s.tile < 4) throw Error("tile size must be at least 4, got " + std::to_string(s.tile));
+    for (int k = 0; k < 3; ++k)
+        if (!(s.contrast[k] > 0.0f && s.contrast[k] <= 1.0f))
+            throw Error("contrast thresholds must lie in (0, 1], got " +
+                        std::to_string(s.contrast[k]) + " for " + "RGB"[k]);
+}
+
+AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& shade,
+                               const LevelImage& on_level) {
+    check_adaptive_settings(s);
+    const int W = s.width, H = s.height;
+    const int P = ceil_log2(std::max(W, H)); // the pixel level; the root is 2^P pixels wide
+    const int dmin = log4_of(s.spp_min), dmax = log4_of(s.spp_max);
+    const int levels = P + dmax + 1;
+    AdaptiveResult result;
+    result.levels = levels;
+
+    // ---- down to pixels: every region splits ----
+    std::vector<Cell> grid(1);
+    int gw = 1;
+    {
+        const float u = hash_uniform(s.seed, 0, 0, 0), v = hash_uniform(s.seed, 0, 0, 1);
+        grid[0].x = jitter(0.0f, float(W), u);
+        grid[0].y = jitter(0.0f, float(H), v);
+        Batch b;
+        b.add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
+        b.shade(shade, nullptr, nullptr);
+        result.samples = 1;
+    }
+    auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
+        if (!on_level) return;
+        Image img(W, H);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const Vec3& c =
+                    g[std::size_t(y / cell) * std::size_t(w) + std::size_t(x / cell)].colour;
+                float* p = img.pixel(x, y);
+                p[0] = c.x, p[1] = c.y, p[2] = c.z;
+            }
+        on_level(level, levels, img);
+    };
+    coarse_preview(0, grid, 1, 1 << P);
+    for (int level = 1; level <= P; ++level) {
+        const int cell = 1 << (P - level); // pixels per side of a cell at this level
+        const int nw = (W + cell - 1) / cell, nh = (H + cell - 1) / cell;
+        std::vector<Cell> next(std::size_t(nw) * std::size_t(nh));
+        std::vector<std::uint64_t> counts;
+        std::mutex counts_mutex;
+        for_cells(
+            nw, nh, s.tile,
+            [&](int cx, int cy, Batch& batch) {
+                const Cell& parent =
+                    grid[std::size_t(cy / 2) * std::size_t(gw) + std::size_t(cx / 2)];
+                Cell& c = next[std::size_t(cy) * std::size_t(nw) + std::size_t(cx)];
+                if (int(parent.x) / cell == cx && int(parent.y) / cell == cy) {
+                    c = parent;
+                    return;
+                }
+                const float x0 = float(cx * cell), y0 = float(cy * cell);
+                c.x = jitter(x0, float(std::min(cell, W - cx * cell)),
+                             hash_uniform(s.seed, std::uint64_t(level),
+                                          std::uint64_t(cy) << 32 | std::uint64_t(cx), 0));
+                c.y = jitter(y0, float(std::min(cell, H - cy * cell)),
+                             hash_uniform(s.seed, std::uint64_t(level),
+                                          std::uint64_t(cy) << 32 | std::uint64_t(cx), 1));
+                batch.add(c.x, c.y, {&c, 0, 0.0, {}});
+            },
+            [&](Batch& batch) {
+                batch.shade(shade, nullptr, nullptr);
+                const std::lock_guard lock(counts_mutex);
+                counts.push_back(batch.x.size());
+            });
+        for (std::uint64_t n : counts) result.samples += n;
+        grid = std::move(next);
+        gw = nw;
+        coarse_preview(level, grid, gw, cell);
+    }
+
+    // ---- below pixels: split where the contrast says so ----
+    // grid is now the pixel level: one region per pixel. Each pixel keeps its finest grid of
+    // cells (4^depth of them, depth < dmax) in the arena of that depth.
+    const std::size_t pixels = std::size_t(W) * std::size_t(H);
+    std::vector<Cell> arena[kMaxDepth + 1];
+    arena[0] = std::move(grid);
+    for (Cell& c : arena[0]) c.region = true;
+    std::vector<std::uint8_t> depth(pixels, 0);
+    std::vector<std::uint32_t> offset(pixels);
+    for (std::size_t p = 0; p < pixels; ++p) offset[p] = std::uint32_t(p);
+    std::vector<double> sum(pixels * 3);
+    for (std::size_t p = 0; p < pixels; ++p)
+        for (int k = 0; k < 3; ++k) sum[3 * p + std::size_t(k)] = arena[0][p].colour[k];
+    result.samples_in_pixel.assign(pixels, 1);
+
+    // The colour at depth-d cell (gx, gy) of the whole image: the finest region covering it.
+    auto colour_at = [&](int d, int gx, int gy) -> const Vec3& {
+        const std::size_t p = std::size_t(gy >> d) * std::size_t(W) + std::size_t(gx >> d);
+        const int dp = depth[p];
+        const int shift = d - dp, side = 1 << dp;
+        const int sx = (gx & ((1 << d) - 1)) >> shift, sy = (gy & ((1 << d) - 1)) >> shift;
+        return arena[dp][offset[p] + std::size_t(sy * side + sx)].colour;
+    };
+    auto preview_fine = [&](int level) {
+        if (!on_level) return;
+        Image img(W, H);
+        for (std::size_t p = 0; p < pixels; ++p)
+            for (int k = 0; k < 3; ++k)
+                img.rgb[3 * p + std::size_t(k)] = float(sum[3 * p + std::size_t(k)]);
+        on_level(level, levels, img);
+    };
+
+    for (int d = 0; d < dmax; ++d) {
+        const int side = 1 << d;
+        const bool forced = d < dmin;
+        const int level = P + d + 1;
+        // Decide, for every region of depth d, from the finished samples of depth d.
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 256), [&](const auto& r) {
+            for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                if (depth[p] != d) continue;
+                const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
+                Cell* g = &arena[d][offset[p]];
+                for (int sy = 0; sy < side; ++sy)
+                    for (int sx = 0; sx < side; ++sx) {
+                        Cell& c = g[sy * side + sx];
+                        if (!c.region) continue;
+                        if (forced) {
+                            c.split = true;
+                            continue;
+                        }
+                        Vec3 around[9];
+                        int n = 0;
+                        const int gx = px * side + sx, gy = py * side + sy;
+                        for (int oy = -1; oy <= 1; ++oy)
+                            for (int ox = -1; ox <= 1; ++ox) {
+                                const int x = gx + ox, y = gy + oy;
+                                if (x < 0 || y < 0 || x >= W * side || y >= H * side) continue;
+                                around[n++] = colour_at(d, x, y);
+                            }
+                        c.split = diverges(around, n, s.contrast);
+                    }
+            }
+        });
+        // Allocate the next depth's grids (none at the last depth: nothing reads them).
+        const bool keep = d + 1 < dmax;
+        const std::size_t child_cells = std::size_t(4) << (2 * d);
+        std::vector<std::uint8_t> splits(pixels, 0);
+        std::size_t grids = 0;
+        std::vector<std::uint32_t> next_offset(pixels, 0);
+        for (std::size_t p = 0; p < pixels; ++p) {
+            if (depth[p] != d) continue;
+            const Cell* g = &arena[d][offset[p]];
+            for (int i = 0; i < side * side; ++i)
+                if (g[i].region && g[i].split) {
+                    splits[p] = 1;
+                    break;
+                }
+            if (splits[p] && keep) next_offset[p] = std::uint32_t(grids++ * child_cells);
+        }
+        if (keep) arena[d + 1].assign(grids * child_cells, Cell{});
+        std::vector<std::uint64_t> counts;
+        std::mutex counts_mutex;
+        const int cside = 2 * side;
+        const float csize = 1.0f / float(cside);           // pixels per side of a child cell
+        const double weight = 1.0 / double(cside * cside); // a child's share of its pixel
+        for_cells(
+            W, H, s.tile,
+            [&](int px, int py, Batch& batch) {
+                const std::size_t p = std::size_t(py) * std::size_t(W) + std::size_t(px);
+                if (!splits[p]) return;
+                const Cell* g = &arena[d][offset[p]];
+                Cell* out = keep ? &arena[d + 1][next_offset[p]] : nullptr;
+                for (int sy = 0; sy < side; ++sy)
+                    for (int sx = 0; sx < side; ++sx) {
+                        const Cell& parent = g[sy * side + sx];
+                        const bool split = parent.region && parent.split;
+                        for (int q = 0; q < 4; ++q) {
+                            const int cx = 2 * sx + (q & 1), cy = 2 * sy + (q >> 1);
+                            Cell* c = keep ? &out[cy * cside + cx] : nullptr;
+                            if (c) *c = parent, c->split = false, c->region = split;
+                            if (!split) continue;
+                            // The child the parent's sample fell in keeps it.
+                            if (int((parent.x - float(px)) * float(cside)) == cx &&
+                                int((parent.y - float(py)) * float(cside)) == cy)
+                                continue;
+                            const std::uint64_t gx =
+                                std::uint64_t(px) * std::uint64_t(cside) + std::uint64_t(cx);
+                            const std::uint64_t gy =
+                                std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
+                            const std::uint64_t key = gy << 32 | gx;
+                            const float x =
+                                jitter(float(px) + float(cx) * csize, csize,
+                                       hash_uniform(s.seed, std::uint64_t(level), key, 0));
+                            const float y =
+                                jitter(float(py) + float(cy) * csize, csize,
+                                       hash_uniform(s.seed, std::uint64_t(level), key, 1));
+                            if (c) c->x = x, c->y = y;
+                            batch.add(x, y, {c, p, weight, parent.colour});
+                        }
+                    }
+            },
+            [&](Batch& batch) {
+                batch.shade(shade, sum.data(), result.samples_in_pixel.data());
+                const std::lock_guard lock(counts_mutex);
+                counts.push_back(batch.x.size());
+            });
+        for (std::uint64_t n : counts) result.samples += n;
+        if (keep) {
+            for (std::size_t p = 0; p < pixels; ++p)
+                if (splits[p]) depth[p] = std::uint8_t(d + 1), offset[p] = next_offset[p];
+        }
+        preview_fine(level);
+    }
+    result.image = Image(W, H);
+    for (std::size_t i = 0; i < pixels * 3; ++i) result.image.rgb[i] = float(sum[i]);
+    return result;
+}
+
+} // namespace pips

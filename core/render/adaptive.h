@@ -1,0 +1,62 @@
+#pragma once
+// Adaptive stochastic super- and subsampling, as the CS348b raytracer did it after Mitchell
+// ("Generating Antialiased Images at Low Sampling Densities", SIGGRAPH 1987).
+//
+// Regions form a quadtree over the image. The root is the whole image (a square of 2^P pixels
+// on a side that covers it); each region holds one jittered sample. A region splits 2x2 and the
+// three children without its sample get one new sample each, so a region's sample is kept by
+// the child it fell in. Down to pixel size every region splits (subsampling: the coarse levels
+// are a quick look at the layout, and cost nothing, since their samples are kept); below it a
+// region splits when its sample and those of the eight regions around it at its level differ by
+// Mitchell's contrast (max - min) / (max + min) above a threshold in some colour channel, down
+// to the maximum samples per pixel. A pixel is the area-weighted average of its regions.
+//
+// Levels run one after another over the whole image, and a level's decisions read only samples
+// of finished levels, so refinement does not depend on tiles or threads. Sample positions come
+// from a hash of (seed, level, cell, dimension): the same image, bit for bit, for any thread
+// count.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/image/image.h"
+#include "core/math/vec3.h"
+
+namespace pips {
+
+struct AdaptiveSettings {
+    int width = 640;
+    int height = 480;
+    int spp_min = 1;  ///< samples every pixel gets: 1, 4, 16, 64, 256 or 1024
+    int spp_max = 64; ///< samples no pixel exceeds: a power of 4 from spp_min up to 1024
+    Vec3 contrast{0.4f, 0.3f, 0.6f}; ///< split thresholds per channel, each in (0, 1]
+    std::uint64_t seed = 0;
+    int tile = 16; ///< cells per side of a parallel task (the image does not depend on it)
+};
+
+/// Throws pips::Error naming the first bad setting: a size below 1x1, spp_min or spp_max not a
+/// power of 4 in [1, 1024], spp_min > spp_max, a threshold outside (0, 1], a tile below 4.
+void check_adaptive_settings(const AdaptiveSettings& settings);
+
+/// Shades n samples at image positions (x[i], y[i]) (pixels; (0, 0) the top-left corner) into
+/// out[i]. Called from several threads at once on disjoint batches, each ordered in 4x4 pixel
+/// blocks so that consecutive samples make coherent camera packets. For a deterministic image
+/// the colour must depend on the position only.
+using ShadeSamples = std::function<void(const float* x, const float* y, std::size_t n, Vec3* out)>;
+
+/// Called after each refinement level (0 .. levels - 1) with the image so far: the progressive
+/// preview, coarse to fine.
+using LevelImage = std::function<void(int level, int levels, const Image& image)>;
+
+struct AdaptiveResult {
+    Image image;                                 ///< RGB, area-weighted regions
+    std::vector<std::uint32_t> samples_in_pixel; ///< regions (so samples) per pixel, row-major
+    std::uint64_t samples = 0;                   ///< samples shaded in all
+    int levels = 0;                              ///< refinement levels run
+};
+
+AdaptiveResult render_adaptive(const AdaptiveSettings& settings, const ShadeSamples& shade,
+                               const LevelImage& on_level = {});
+
+} // namespace pips

@@ -1,0 +1,107 @@
+#include "core/render/render.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+
+#include "core/error.h"
+#include "core/render/camera.h"
+#include "core/render/whitted.h"
+
+namespace pips {
+
+const std::vector<std::string>& render_aov_names() {
+    static const std::vector<std::string> names = {"spp", "depth", "normal"};
+    return names;
+}
+
+Image render(const World& world, const RenderSettings& settings, RenderReport* report,
+             const LevelImage& on_level) {
+    check_adaptive_settings(settings.sampling);
+    bool want_spp = false, want_depth = false, want_normal = false;
+    for (const std::string& aov : settings.aovs) {
+        if (aov == "spp")
+            want_spp = true;
+        else if (aov == "depth")
+            want_depth = true;
+        else if (aov == "normal")
+            want_normal = true;
+        else
+            throw Error("unknown AOV '" + aov + "' (known: spp, depth, normal)");
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const int w = settings.sampling.width, h = settings.sampling.height;
+    std::atomic<std::uint64_t> shadow{0}, reflection{0};
+    // A batch arrives in 4x4 blocks of cells, so each run of W samples is a coherent packet.
+    const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, Vec3* out) {
+        WhittedCounters counters;
+        alignas(64) float px[W], py[W];
+        for (std::size_t i = 0; i < n; i += W) {
+            const int lanes = int(std::min<std::size_t>(W, n - i));
+            for (int l = 0; l < W; ++l) {
+                const std::size_t k = i + std::size_t(std::min(l, lanes - 1));
+                px[l] = x[k], py[l] = y[k];
+            }
+            const RayK<W> rays = camera_rays<W>(world.camera, w, h, load<W>(px), load<W>(py));
+            const vbool<W> active = first_lanes<W>(lanes);
+            const HitK<W> hits = world.geometry.intersect<W>(rays, active);
+            Ray one[W];
+            split_rays<W>(rays, one);
+            for (int l = 0; l < lanes; ++l) {
+                Hit hit;
+                hit.t = lane(hits.t, l), hit.u = lane(hits.u, l), hit.v = lane(hits.v, l);
+                hit.prim = lane(hits.prim, l), hit.kind = lane(hits.kind, l);
+                hit.ng = lane(hits.ng, l);
+                out[i + std::size_t(l)] =
+                    whitted_shade_hit(world, one[l], hit, 0, settings.max_depth, counters);
+            }
+        }
+        shadow += counters.shadow;
+        reflection += counters.reflection;
+    };
+    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level);
+    Image image = std::move(result.image);
+    const std::size_t pixels = image.pixel_count();
+    if (want_spp) {
+        std::vector<float>& spp = image.add_channel("spp");
+        for (std::size_t i = 0; i < pixels; ++i) spp[i] = float(result.samples_in_pixel[i]);
+    }
+    if (want_depth || want_normal) {
+        // From the ray through each pixel's centre, in packets of W pixels along a row.
+        float* depth = want_depth ? image.add_channel("depth").data() : nullptr;
+        float* normal[3] = {nullptr, nullptr, nullptr};
+        if (want_normal) {
+            normal[0] = image.add_channel("normal.X").data();
+            normal[1] = image.add_channel("normal.Y").data();
+            normal[2] = image.add_channel("normal.Z").data();
+        }
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const Ray centre =
+                    camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
+                const Hit hit = world.geometry.intersect1(centre);
+                const bool found = hit.prim >= 0;
+                const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
+                const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+                if (depth) depth[i] = found ? hit.t : kInf;
+                for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
+            }
+    }
+    if (report) {
+        report->camera_rays = result.samples;
+        report->shadow_rays = shadow;
+        report->reflection_rays = reflection;
+        report->samples = result.samples;
+        report->levels = result.levels;
+        std::uint64_t total = 0;
+        std::uint32_t most = 0;
+        for (std::uint32_t n : result.samples_in_pixel) total += n, most = std::max(most, n);
+        report->mean_spp = pixels ? double(total) / double(pixels) : 0.0;
+        report->max_spp = most;
+        report->seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return image;
+}
+
+} // namespace pips

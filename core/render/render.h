@@ -1,0 +1,42 @@
+#pragma once
+// The renderer: the adaptive sampler's batches of sample positions become camera packets of W
+// rays, traced through the BVH packet kernels and shaded (Whitted: point lights, hard shadows,
+// mirrors; secondary rays one at a time until shading batches them).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/image/image.h"
+#include "core/render/adaptive.h"
+#include "core/world.h"
+
+namespace pips {
+
+struct RenderSettings {
+    AdaptiveSettings sampling;     ///< image size, samples per pixel, thresholds, seed
+    int max_depth = 4;             ///< mirror bounces
+    std::vector<std::string> aovs; ///< extra channels: "spp", "depth", "normal"
+};
+
+struct RenderReport {
+    std::uint64_t camera_rays = 0;
+    std::uint64_t shadow_rays = 0;
+    std::uint64_t reflection_rays = 0;
+    std::uint64_t samples = 0;
+    double mean_spp = 0.0;
+    std::uint32_t max_spp = 0;
+    int levels = 0;
+    double seconds = 0.0;
+};
+
+/// The AOV names render accepts.
+const std::vector<std::string>& render_aov_names();
+
+/// Renders the world; on_level sees the image after each refinement level (progressive
+/// preview). The image is the same, bit for bit, for any thread count. Throws pips::Error for
+/// bad settings (before any work) or an unknown AOV.
+Image render(const World& world, const RenderSettings& settings, RenderReport* report = nullptr,
+             const LevelImage& on_level = {});
+
+} // namespace pips

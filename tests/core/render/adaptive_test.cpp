@@ -1,0 +1,206 @@
+// core/render/adaptive.h: the quadtree sampler against images whose right answers are known:
+// flat regions, one sharp edge, sub-pixel patterns, noise, and thread and tile independence.
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "core/error.h"
+#include "core/render/adaptive.h"
+#include "core/render/sample_hash.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+
+namespace {
+
+/// A shader from a function of the position.
+template <class F>
+ShadeSamples shader(F f) {
+    return [f](const float* x, const float* y, std::size_t n, Vec3* out) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = f(x[i], y[i]);
+    };
+}
+
+AdaptiveSettings settings(int w, int h, int spp_min, int spp_max) {
+    AdaptiveSettings s;
+    s.width = w, s.height = h, s.spp_min = spp_min, s.spp_max = spp_max;
+    return s;
+}
+
+std::uint32_t samples_at(const AdaptiveResult& r, int w, int x, int y) {
+    return r.samples_in_pixel[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+}
+
+} // namespace
+
+TEST_CASE("flat images get exactly the minimum samples", "[render][adaptive]") {
+    for (int spp_min : {1, 4, 16}) {
+        INFO("spp_min " << spp_min);
+        const AdaptiveSettings s = settings(37, 23, spp_min, 64);
+        const AdaptiveResult r = render_adaptive(s, shader([](float, float) {
+                                                     return Vec3{0.25f, 0.5f, 0.75f};
+                                                 }));
+        std::uint64_t total = 0;
+        for (std::uint32_t n : r.samples_in_pixel) {
+            CHECK(n == std::uint32_t(spp_min));
+            total += n;
+        }
+        // Coarse samples are kept, so the samples shaded are exactly those in the pixels.
+        CHECK(r.samples == total);
+        for (std::size_t i = 0; i < r.image.pixel_count(); ++i) {
+            CHECK(r.image.rgb[3 * i] == Approx(0.25f));
+            CHECK(r.image.rgb[3 * i + 2] == Approx(0.75f));
+        }
+    }
+}
+
+TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][adaptive]") {
+    const int w = 48, h = 32;
+    const float edge = 20.37f; // a vertical edge through pixel column 20
+    const AdaptiveResult r =
+        render_adaptive(settings(w, h, 1, 64), shader([&](float x, float) {
+                            return x < edge ? Vec3{1, 1, 1} : Vec3{0.05f, 0.05f, 0.05f};
+                        }));
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::uint32_t n = samples_at(r, w, x, y);
+            CHECK(n <= 64);
+            if (x <= 18 || x >= 22) CHECK(n == 1); // two pixels away: flat neighbourhoods
+        }
+        CHECK(samples_at(r, w, 20, y) > 4); // the edge pixel is refined below a quarter pixel
+    }
+    // The edge pixel converges to the covered fraction (0.37 of white) much better than one
+    // sample would (which gives 1 or 0.05).
+    for (int y = 0; y < h; ++y) {
+        const float v = r.image.pixel(20, y)[0];
+        CHECK(std::fabs(v - (0.37f + 0.63f * 0.05f)) < 0.15f);
+    }
+}
+
+TEST_CASE("the maximum is never exceeded, and noise reaches it", "[render][adaptive]") {
+    for (int spp_max : {1, 4, 16, 64}) {
+        INFO("spp_max " << spp_max);
+        const AdaptiveResult r =
+            render_adaptive(settings(19, 13, 1, spp_max), shader([](float x, float y) {
+                                const float v = hash_uniform(std::uint64_t(x * 4096.0f),
+                                                             std::uint64_t(y * 4096.0f), 0, 0);
+                                return Vec3{v, v, v};
+                            }));
+        std::uint32_t most = 0;
+        for (std::uint32_t n : r.samples_in_pixel) {
+            CHECK(n >= 1);
+            CHECK(n <= std::uint32_t(spp_max));
+            most = std::max(most, n);
+        }
+        CHECK(most == std::uint32_t(spp_max));
+    }
+}
+
+TEST_CASE("regions are averaged by area", "[render][adaptive]") {
+    // Every pixel white on its left quarter, with 16 forced samples per pixel (a 4x4 grid of
+    // regions, one jittered sample each), is exactly 1/4; white on its left half with 4 (2x2)
+    // exactly 1/2: the region edges fall on the pattern's, wherever the samples land.
+    auto left = [](float part) {
+        return shader([part](float x, float) {
+            return x - std::floor(x) < part ? Vec3{1, 1, 1} : Vec3{0, 0, 0};
+        });
+    };
+    const AdaptiveResult r16 = render_adaptive(settings(9, 7, 16, 16), left(0.25f));
+    const AdaptiveResult r4 = render_adaptive(settings(9, 7, 4, 4), left(0.5f));
+    for (std::size_t i = 0; i < r16.image.pixel_count(); ++i) {
+        CHECK(r16.image.rgb[3 * i] == Approx(0.25).epsilon(1e-6));
+        CHECK(r4.image.rgb[3 * i] == Approx(0.5).epsilon(1e-6));
+        CHECK(r16.samples_in_pixel[i] == 16);
+    }
+}
+
+TEST_CASE("samples lie in the image, one per region, with the first kept", "[render][adaptive]") {
+    const int w = 21, h = 11;
+    std::mutex m;
+    std::vector<std::pair<float, float>> seen;
+    const AdaptiveResult r = render_adaptive(
+        settings(w, h, 4, 4), [&](const float* x, const float* y, std::size_t n, Vec3* out) {
+            const std::lock_guard lock(m);
+            for (std::size_t i = 0; i < n; ++i) {
+                seen.emplace_back(x[i], y[i]);
+                out[i] = Vec3{x[i], y[i], 0};
+            }
+        });
+    CHECK(seen.size() == std::size_t(w * h * 4));
+    std::vector<int> per_cell(std::size_t(w * h * 4), 0);
+    for (const auto& [x, y] : seen) {
+        REQUIRE(x >= 0.0f);
+        REQUIRE(x < float(w));
+        REQUIRE(y >= 0.0f);
+        REQUIRE(y < float(h));
+        ++per_cell[std::size_t(int(y * 2)) * std::size_t(2 * w) + std::size_t(int(x * 2))];
+    }
+    for (int n : per_cell) CHECK(n == 1); // each half-pixel cell got exactly one sample
+    CHECK(r.samples == seen.size());
+}
+
+TEST_CASE("the image does not depend on threads or tiles", "[render][adaptive]") {
+    auto scene = shader([](float x, float y) {
+        const float r = std::hypot(x - 30.3f, y - 17.1f);
+        const float v = r < 12.0f ? 0.9f : (std::fmod(x + y, 7.0f) < 3.5f ? 0.2f : 0.05f);
+        return Vec3{v, v * 0.5f, 1.0f - v};
+    });
+    AdaptiveSettings s = settings(61, 35, 1, 64);
+    s.seed = 7;
+    auto render_with = [&](int threads, int tile) {
+        s.tile = tile;
+        AdaptiveResult r;
+        tbb::task_arena(threads).execute([&] { r = render_adaptive(s, scene); });
+        return r;
+    };
+    const AdaptiveResult a = render_with(1, 16), b = render_with(2, 16), c = render_with(2, 4);
+    CHECK(a.image.rgb == b.image.rgb);
+    CHECK(a.image.rgb == c.image.rgb);
+    CHECK(a.samples_in_pixel == b.samples_in_pixel);
+    CHECK(a.samples_in_pixel == c.samples_in_pixel);
+    CHECK(a.samples == c.samples);
+    s.seed = 8;
+    const AdaptiveResult d = render_with(2, 16);
+    CHECK(d.image.rgb != a.image.rgb); // the seed moves the samples
+}
+
+TEST_CASE("every level is shown, coarse to fine", "[render][adaptive]") {
+    std::vector<int> levels;
+    std::vector<float> first;
+    const AdaptiveResult r = render_adaptive(
+        settings(20, 12, 1, 16), shader([](float x, float) {
+            return Vec3{x, x, x};
+        }),
+        [&](int level, int count, const Image& img) {
+            CHECK(count == 5 + 2 + 1); // 32 = 2^5 covers 20 pixels; 16 spp is 2 levels more
+            CHECK(img.width == 20);
+            levels.push_back(level);
+            if (level == 0) first = img.rgb;
+        });
+    REQUIRE(levels.size() == 8);
+    for (int i = 0; i < 8; ++i) CHECK(levels[std::size_t(i)] == i);
+    // The root level is one region: one colour everywhere.
+    for (float v : first) CHECK(v == first[0]);
+    CHECK(r.levels == 8);
+}
+
+TEST_CASE("bad sampler settings are one clear error", "[render][adaptive][errors]") {
+    auto flat = shader([](float, float) { return Vec3{0, 0, 0}; });
+    CHECK_THROWS_WITH(render_adaptive(settings(0, 10, 1, 64), flat),
+                      Catch::Contains("at least 1x1"));
+    CHECK_THROWS_WITH(render_adaptive(settings(10, 10, 2, 64), flat),
+                      Catch::Contains("minimum samples"));
+    CHECK_THROWS_WITH(render_adaptive(settings(10, 10, 1, 4096), flat),
+                      Catch::Contains("maximum samples"));
+    CHECK_THROWS_WITH(render_adaptive(settings(10, 10, 16, 4), flat), Catch::Contains("exceeds"));
+    AdaptiveSettings s = settings(10, 10, 1, 64);
+    s.contrast = {0.4f, 0.0f, 0.6f};
+    CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("(0, 1]"));
+    s.contrast = {0.4f, std::nanf(""), 0.6f};
+    CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("(0, 1]"));
+}
