@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
             if (sub->parsed()) return run();
         }
         return 2;
+    } catch (const CLI::Error& e) {
+        // Settings that only the command can check, still before any work: bad arguments.
+        std::cerr << "pips: " << e.what() << " (see pips --help)\n";
+        return 2;
     } catch (const pips::Error& e) {
         std::cerr << "pips: " << e.what() << "\n";
         return 1;

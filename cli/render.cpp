@@ -3,20 +3,25 @@
 #include "core/render/render.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
 #include "cli/commands.h"
 #include "cli/output_paths.h"
 #include "core/error.h"
+#include "core/image/heat_map.h"
 #include "core/image/image_io.h"
+#include "core/image/metrics.h"
 #include "core/io/atomic_file.h"
 #include "scene/builtin.h"
 
@@ -39,8 +44,43 @@ struct RenderOptions {
     std::vector<std::string> aovs;
     std::string preview;
     std::string stats_json;
+    std::string reference;
     bool list = false;
     bool quiet = false;
+};
+
+/// Progress on stderr while rendering, when it is a terminal: at most ten updates a second of
+/// the level, samples, camera rays per second, elapsed time and, when the total is known
+/// (stratified sampling), the estimated time left.
+class Progress {
+public:
+    Progress(bool enabled, std::uint64_t total) : enabled_(enabled), total_(total) {}
+
+    void update(int level, int levels, std::uint64_t samples) {
+        if (!enabled_) return;
+        const std::lock_guard lock(mutex_);
+        const auto now = std::chrono::steady_clock::now();
+        if (shown_ && now - last_ < std::chrono::milliseconds(100)) return;
+        last_ = now, shown_ = true;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double rate = elapsed > 0 ? double(samples) / elapsed : 0.0;
+        std::fprintf(stderr, "\rpips render: level %d/%d, %.2fM samples, %.2f Mrays/s, %.1f s",
+                     level + 1, levels, double(samples) * 1e-6, rate * 1e-6, elapsed);
+        if (total_ > 0 && rate > 0)
+            std::fprintf(stderr, ", %3.0f%%, %.1f s left", 100.0 * double(samples) / double(total_),
+                         double(total_ - std::min(samples, total_)) / rate);
+        std::fprintf(stderr, "\x1b[K");
+    }
+    void finish() {
+        if (enabled_ && shown_) std::fprintf(stderr, "\r\x1b[K");
+    }
+
+private:
+    bool enabled_;
+    std::uint64_t total_;
+    std::mutex mutex_;
+    bool shown_ = false;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };
 
 /// A CLI usage error (exit 2) for settings CLI11 cannot check alone, before any work.
@@ -120,12 +160,43 @@ int run_render(RenderOptions o) {
             if (!o.quiet)
                 std::fprintf(stderr, "pips render: preview level %d of %d\n", level + 1, levels);
         };
+    // Read the reference before the render, so a bad path costs no work.
+    Image reference;
+    if (!o.reference.empty()) {
+        reference = read_image(o.reference, Encoding::srgb);
+        if (reference.width != o.width || reference.height != o.height)
+            throw Error("reference '" + o.reference + "' is " + std::to_string(reference.width) +
+                        "x" + std::to_string(reference.height) + ", the render " +
+                        std::to_string(o.width) + "x" + std::to_string(o.height));
+    }
+    Progress meter(!o.quiet && isatty(STDERR_FILENO),
+                   o.spp_min == o.spp_max
+                       ? std::uint64_t(o.width) * std::uint64_t(o.height) * std::uint64_t(o.spp_min)
+                       : 0);
     RenderReport report;
-    const Image image = render(world, settings, &report, preview);
+    const Image image = render(world, settings, &report, preview,
+                               [&](int level, int levels, std::uint64_t samples) {
+                                   meter.update(level, levels, samples);
+                               });
+    meter.finish();
     for (const std::string& path : outputs) {
         write_image(image, path);
         std::cout << path << "\n";
     }
+    // The spp AOV also as a picture, next to the first output.
+    for (const Image::Channel& c : image.channels) {
+        if (c.name != "spp") continue;
+        const std::filesystem::path first(outputs.front());
+        const std::string path =
+            (first.parent_path() / (first.stem().string() + ".spp.png")).string();
+        write_image(heat_map(c.values, image.width, image.height, 1.0f,
+                             float(std::max(report.max_spp, 2u)), true),
+                    path);
+        std::cout << path << "\n";
+    }
+    if (!o.reference.empty())
+        std::printf("reference %s: rmse %.9g, psnr %.4f dB\n", o.reference.c_str(),
+                    rmse(image, reference), psnr(image, reference));
     if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads);
     if (!o.quiet) {
         const double rays =
@@ -188,6 +259,9 @@ Run add_render(CLI::App& app) {
                     "Write the image after every refinement level to FILE, coarse to fine")
         ->check(output_path_validator());
     cmd->add_option("--stats-json", o->stats_json, "Write time, rays and samples to FILE (JSON)");
+    cmd->add_option("--reference", o->reference,
+                    "Print the RMSE and PSNR of the result against this image (same size)")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--depth", o->depth, "Maximum mirror bounces")
         ->check(CLI::Range(0, 64))
         ->capture_default_str();

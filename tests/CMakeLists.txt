@@ -6,7 +6,8 @@ target_link_libraries(pips_tests PRIVATE pips_scene Catch2::Catch2)
 # Tests that run the pips executable or read fixtures find them through these.
 target_compile_definitions(pips_tests PRIVATE
   PIPS_EXE="$<TARGET_FILE:pips>"
-  PIPS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  PIPS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  PIPS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(pips_tests pips)
 include(Catch)
 catch_discover_tests(pips_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

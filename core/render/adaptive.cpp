@@ -1,8 +1,9 @@
 #include "core/render/adaptive.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <mutex>
+#include <cstdio>
 #include <string>
 
 #include <tbb/blocked_range2d.h>
@@ -127,13 +128,16 @@ void check_adaptive_settings(const AdaptiveSettings& s) {
                     ") exceeds the maximum (" + std::to_string(s.spp_max) + ")");
     if (s.tile < 4) throw Error("tile size must be at least 4, got " + std::to_string(s.tile));
     for (int k = 0; k < 3; ++k)
-        if (!(s.contrast[k] > 0.0f && s.contrast[k] <= 1.0f))
-            throw Error("contrast thresholds must lie in (0, 1], got " +
-                        std::to_string(s.contrast[k]) + " for " + "RGB"[k]);
+        if (!(s.contrast[k] > 0.0f && s.contrast[k] <= 1.0f)) {
+            char got[32];
+            std::snprintf(got, sizeof got, "%g", double(s.contrast[k]));
+            throw Error(std::string("contrast thresholds must lie in (0, 1], got ") + got +
+                        " for " + "RGB"[k]);
+        }
 }
 
 AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& shade,
-                               const LevelImage& on_level) {
+                               const LevelImage& on_level, const SampleProgress& progress) {
     check_adaptive_settings(s);
     const int W = s.width, H = s.height;
     const int P = ceil_log2(std::max(W, H)); // the pixel level; the root is 2^P pixels wide
@@ -141,6 +145,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     const int levels = P + dmax + 1;
     AdaptiveResult result;
     result.levels = levels;
+    std::atomic<std::uint64_t> shaded{0};
 
     // ---- down to pixels: every region splits ----
     std::vector<Cell> grid(1);
@@ -152,7 +157,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         Batch b;
         b.add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
         b.shade(shade, nullptr, nullptr);
-        result.samples = 1;
+        shaded = 1;
     }
     auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
         if (!on_level) return;
@@ -171,8 +176,6 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         const int cell = 1 << (P - level); // pixels per side of a cell at this level
         const int nw = (W + cell - 1) / cell, nh = (H + cell - 1) / cell;
         std::vector<Cell> next(std::size_t(nw) * std::size_t(nh));
-        std::vector<std::uint64_t> counts;
-        std::mutex counts_mutex;
         for_cells(
             nw, nh, s.tile,
             [&](int cx, int cy, Batch& batch) {
@@ -194,10 +197,9 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             },
             [&](Batch& batch) {
                 batch.shade(shade, nullptr, nullptr);
-                const std::lock_guard lock(counts_mutex);
-                counts.push_back(batch.x.size());
+                const std::uint64_t done = shaded += batch.x.size();
+                if (progress) progress(level, levels, done);
             });
-        for (std::uint64_t n : counts) result.samples += n;
         grid = std::move(next);
         gw = nw;
         coarse_preview(level, grid, gw, cell);
@@ -283,8 +285,6 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             if (splits[p] && keep) next_offset[p] = std::uint32_t(grids++ * child_cells);
         }
         if (keep) arena[d + 1].assign(grids * child_cells, Cell{});
-        std::vector<std::uint64_t> counts;
-        std::mutex counts_mutex;
         const int cside = 2 * side;
         const float csize = 1.0f / float(cside);           // pixels per side of a child cell
         const double weight = 1.0 / double(cside * cside); // a child's share of its pixel
@@ -326,16 +326,16 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             },
             [&](Batch& batch) {
                 batch.shade(shade, sum.data(), result.samples_in_pixel.data());
-                const std::lock_guard lock(counts_mutex);
-                counts.push_back(batch.x.size());
+                const std::uint64_t done = shaded += batch.x.size();
+                if (progress) progress(level, levels, done);
             });
-        for (std::uint64_t n : counts) result.samples += n;
         if (keep) {
             for (std::size_t p = 0; p < pixels; ++p)
                 if (splits[p]) depth[p] = std::uint8_t(d + 1), offset[p] = next_offset[p];
         }
         preview_fine(level);
     }
+    result.samples = shaded;
     result.image = Image(W, H);
     for (std::size_t i = 0; i < pixels * 3; ++i) result.image.rgb[i] = float(sum[i]);
     return result;

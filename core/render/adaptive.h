@@ -49,6 +49,10 @@ using ShadeSamples = std::function<void(const float* x, const float* y, std::siz
 /// preview, coarse to fine.
 using LevelImage = std::function<void(int level, int levels, const Image& image)>;
 
+/// Called after each batch of samples, from the thread that shaded it (so possibly from several
+/// at once): the level being refined and the samples shaded so far. For progress reports.
+using SampleProgress = std::function<void(int level, int levels, std::uint64_t samples)>;
+
 struct AdaptiveResult {
     Image image;                                 ///< RGB, area-weighted regions
     std::vector<std::uint32_t> samples_in_pixel; ///< regions (so samples) per pixel, row-major
@@ -57,6 +61,7 @@ struct AdaptiveResult {
 };
 
 AdaptiveResult render_adaptive(const AdaptiveSettings& settings, const ShadeSamples& shade,
-                               const LevelImage& on_level = {});
+                               const LevelImage& on_level = {},
+                               const SampleProgress& progress = {});
 
 } // namespace pips

@@ -16,7 +16,7 @@ const std::vector<std::string>& render_aov_names() {
 }
 
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,
-             const LevelImage& on_level) {
+             const LevelImage& on_level, const SampleProgress& progress) {
     check_adaptive_settings(settings.sampling);
     bool want_spp = false, want_depth = false, want_normal = false;
     for (const std::string& aov : settings.aovs) {
@@ -59,7 +59,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         shadow += counters.shadow;
         reflection += counters.reflection;
     };
-    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level);
+    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level, progress);
     Image image = std::move(result.image);
     const std::size_t pixels = image.pixel_count();
     if (want_spp) {

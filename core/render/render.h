@@ -37,6 +37,6 @@ const std::vector<std::string>& render_aov_names();
 /// preview). The image is the same, bit for bit, for any thread count. Throws pips::Error for
 /// bad settings (before any work) or an unknown AOV.
 Image render(const World& world, const RenderSettings& settings, RenderReport* report = nullptr,
-             const LevelImage& on_level = {});
+             const LevelImage& on_level = {}, const SampleProgress& progress = {});
 
 } // namespace pips

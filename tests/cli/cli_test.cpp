@@ -46,9 +46,13 @@ TEST_CASE("every subcommand has --help", "[cli]") {
 }
 
 TEST_CASE("bad arguments: one line on stderr and exit 2", "[cli]") {
-    for (const char* args : {"", "frobnicate", "render --width -3", "render --width abc",
-                             "render --spp 3", "render -o x.bmp", "render -o no/such/dir/x.png",
-                             "render --aov albedo", "compare onlyone", "render test extra"}) {
+    for (const char* args :
+         {"", "frobnicate", "render --width -3", "render --width abc", "render --spp 3",
+          "render -o x.bmp", "render -o no/such/dir/x.png", "render --aov albedo",
+          "compare onlyone", "render test extra", "render --spp-min 16 --spp-max 4",
+          "render --spp-min 2", "render --spp-max 4096", "render --contrast 0.4,0,0.6",
+          "render --contrast 0.4,1.5,0.6", "render --contrast 0.4,0.3",
+          "render --reference no-such.exr", "render --preview x.gif"}) {
         const Result r = run_pips(args);
         INFO("pips " << args << " -> " << r.err);
         CHECK(r.code == 2);
@@ -113,4 +117,40 @@ TEST_CASE("info prints the scene's statistics", "[cli]") {
     CHECK(r.out.find("bvh        ") != std::string::npos);
     CHECK(r.out.find("SAH cost") != std::string::npos);
     CHECK(run_pips("info nosuchscene").code == 1);
+}
+
+TEST_CASE("render's adaptive sampler from the command line", "[cli][render]") {
+    // The same image for 1 and 2 threads, bit for bit.
+    REQUIRE(run_pips("render test -W 40 -H 30 -j 1 -q -o one.exr").code == 0);
+    const Result two =
+        run_pips("render test -W 40 -H 30 -j 2 -q -o two.exr --reference one.exr --aov spp "
+                 "--stats-json stats.json --preview preview.png");
+    REQUIRE(two.code == 0);
+    CHECK(two.out.find("two.exr\n") == 0);
+    CHECK(two.out.find("two.spp.png\n") != std::string::npos);
+    // Against the half-float EXR of the same image: only the half rounding is left.
+    CHECK(two.out.find("reference one.exr: rmse 0.000") != std::string::npos);
+    const Result same = run_pips("compare one.exr two.exr");
+    CHECK(same.out == "rmse 0\npsnr inf dB\n");
+    CHECK(fs::file_size(tmp("two.spp.png")) > 100);
+    CHECK(fs::file_size(tmp("preview.png")) > 100); // the last level's image
+    std::ifstream in(tmp("stats.json"));
+    std::stringstream json;
+    json << in.rdbuf();
+    for (const char* key : {"\"seconds\"", "\"rays\"", "\"camera\"", "\"shadow\"", "\"reflection\"",
+                            "\"refraction\"", "\"total\"", "\"samples_per_pixel\"", "\"mean\"",
+                            "\"max\"", "\"threads\": 2", "\"width\": 40", "\"height\": 30"})
+        CHECK(json.str().find(key) != std::string::npos);
+    // A different seed moves the samples: the image changes.
+    const Result other =
+        run_pips("render test -W 40 -H 30 -q -o three.exr --seed 5 --reference one.exr");
+    REQUIRE(other.code == 0);
+    const std::size_t at = other.out.find("rmse ");
+    REQUIRE(at != std::string::npos);
+    CHECK(std::stod(other.out.substr(at + 5)) > 1e-3); // far above the half rounding
+    // A reference of another size is bad input.
+    const Result small = run_pips("render test -W 20 -H 30 -q -o four.exr --reference one.exr");
+    CHECK(small.code == 1);
+    CHECK(lines(small.err) == 1);
+    CHECK_FALSE(fs::exists(tmp("four.exr")));
 }

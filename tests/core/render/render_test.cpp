@@ -1,0 +1,77 @@
+// core/render/render.h: the adaptive renderer on a real scene: a golden image, thread
+// independence, AOVs and the report.
+
+#include <cmath>
+
+#include <tbb/task_arena.h>
+
+#include "core/error.h"
+#include "core/image/image_io.h"
+#include "core/image/metrics.h"
+#include "core/render/render.h"
+#include "scene/builtin.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+
+namespace {
+
+RenderSettings small(int w, int h) {
+    RenderSettings s;
+    s.sampling.width = w, s.sampling.height = h;
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("the test scene matches its golden image", "[render]") {
+    // tests/data/golden_test_32x24.exr is `pips render test -W 32 -H 24 -o ...` (defaults:
+    // 1-64 spp, seed 0) from the commit that added it; re-make it so when shading changes on
+    // purpose. Tolerance: the EXR's half-float rounding, under 1e-3 RMSE.
+    const World world = scene::builtin_scene("test");
+    const Image image = render(world, small(32, 24));
+    const Image golden = read_image(std::string(PIPS_TEST_DATA) + "/golden_test_32x24.exr");
+    REQUIRE(golden.width == 32);
+    const double error = rmse(image, golden);
+    INFO("rmse " << error);
+    CHECK(error < 1e-3);
+    // And the tolerance is tight enough to see a different image: another seed moves samples.
+    RenderSettings other = small(32, 24);
+    other.sampling.seed = 3;
+    CHECK(rmse(render(world, other), golden) > 2 * error);
+}
+
+TEST_CASE("the renderer gives one image for any thread count", "[render]") {
+    const World world = scene::builtin_scene("test");
+    RenderSettings s = small(64, 48);
+    s.aovs = {"spp", "depth", "normal"};
+    Image one, two;
+    RenderReport r1, r2;
+    tbb::task_arena(1).execute([&] { one = render(world, s, &r1); });
+    tbb::task_arena(2).execute([&] { two = render(world, s, &r2); });
+    CHECK(one.rgb == two.rgb);
+    REQUIRE(one.channels.size() == 5);
+    for (std::size_t c = 0; c < one.channels.size(); ++c)
+        CHECK(one.channels[c].values == two.channels[c].values);
+    CHECK(r1.samples == r2.samples);
+    CHECK(r1.shadow_rays == r2.shadow_rays);
+    // The report adds up: one camera ray per sample, spp between the limits.
+    CHECK(r1.camera_rays == r1.samples);
+    CHECK(r1.max_spp <= 64);
+    CHECK(r1.mean_spp >= 1.0);
+    CHECK(r1.mean_spp < 64.0);
+    double spp_sum = 0;
+    for (float v : one.channels[0].values) spp_sum += v;
+    CHECK(spp_sum == double(r1.samples));
+}
+
+TEST_CASE("renderer settings are checked before any work", "[render][errors]") {
+    const World world = scene::builtin_scene("test");
+    RenderSettings s = small(8, 8);
+    s.aovs = {"albedo"};
+    CHECK_THROWS_WITH(render(world, s), Catch::Contains("unknown AOV"));
+    s = small(8, 8);
+    s.sampling.spp_max = 3;
+    CHECK_THROWS_AS(render(world, s), Error);
+}
