@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "core/render/render.h"
 #include "core/render/whitted.h"
 #include "scene/builtin.h"
 
@@ -51,7 +52,46 @@ void BM_whitted_render(benchmark::State& state) {
         benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// The adaptive renderer (1-64 spp, default thresholds, seed 0) on a whole 320x240 frame.
+void BM_adaptive_render(benchmark::State& state) {
+    const int threads = int(state.range(0));
+    const pips::World world = pips::scene::builtin_scene("test");
+    pips::RenderSettings settings;
+    settings.sampling.width = 320;
+    settings.sampling.height = 240;
+    pips::Image reference;
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        reference = pips::render(world, settings);
+    }
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    pips::RenderReport report;
+    const pips::Image check = pips::render(world, settings, &report);
+    const float* centre = check.pixel(settings.sampling.width / 2, settings.sampling.height / 2);
+    if (!same_image(reference, check) || centre[0] + centre[1] + centre[2] <= 0.0f ||
+        report.max_spp != 64 || report.mean_spp <= 1.0) {
+        state.SkipWithError("render differs between thread counts, is blank, or did not refine");
+        return;
+    }
+    for (auto _ : state) {
+        pips::Image image = pips::render(world, settings, &report);
+        benchmark::DoNotOptimize(image.rgb.data());
+    }
+    const double rays = double(report.camera_rays + report.shadow_rays + report.reflection_rays);
+    state.counters["rays_per_frame"] = rays;
+    state.counters["mean_spp"] = report.mean_spp;
+    state.counters["rays_per_second"] =
+        benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 } // namespace
+
+BENCHMARK(BM_adaptive_render)
+    ->Name("render/adaptive/test/threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_whitted_render)
     ->Name("render/whitted/test/threads")

@@ -28,6 +28,11 @@ struct RayStream {
         for (auto* a : {&ox, &oy, &oz, &dx, &dy, &dz, &tmin, &tmax}) a->reserve(padded);
     }
     std::size_t padded_size() const { return ox.size(); }
+    /// No rays, capacity kept (streams reused batch after batch allocate nothing).
+    void clear() {
+        for (auto* a : {&ox, &oy, &oz, &dx, &dy, &dz, &tmin, &tmax}) a->clear();
+        count = 0;
+    }
 
     void push(const Ray& r) {
         if (count == ox.size()) grow();

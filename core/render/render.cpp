@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/render/camera.h"
-#include "core/render/whitted.h"
+#include "core/render/wavefront.h"
 
 namespace pips {
 
@@ -32,30 +32,15 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
     const auto start = std::chrono::steady_clock::now();
     const int w = settings.sampling.width, h = settings.sampling.height;
     std::atomic<std::uint64_t> shadow{0}, reflection{0};
-    // A batch arrives in 4x4 blocks of cells, so each run of W samples is a coherent packet.
+    // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
+    // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
     const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, Vec3* out) {
-        WhittedCounters counters;
-        alignas(64) float px[W], py[W];
-        for (std::size_t i = 0; i < n; i += W) {
-            const int lanes = int(std::min<std::size_t>(W, n - i));
-            for (int l = 0; l < W; ++l) {
-                const std::size_t k = i + std::size_t(std::min(l, lanes - 1));
-                px[l] = x[k], py[l] = y[k];
-            }
-            const RayK<W> rays = camera_rays<W>(world.camera, w, h, load<W>(px), load<W>(py));
-            const vbool<W> active = first_lanes<W>(lanes);
-            const HitK<W> hits = world.geometry.intersect<W>(rays, active);
-            Ray one[W];
-            split_rays<W>(rays, one);
-            for (int l = 0; l < lanes; ++l) {
-                Hit hit;
-                hit.t = lane(hits.t, l), hit.u = lane(hits.u, l), hit.v = lane(hits.v, l);
-                hit.prim = lane(hits.prim, l), hit.kind = lane(hits.kind, l);
-                hit.ng = lane(hits.ng, l);
-                out[i + std::size_t(l)] =
-                    whitted_shade_hit(world, one[l], hit, 0, settings.max_depth, counters);
-            }
-        }
+        RayStream camera;
+        camera.reserve(n);
+        for (std::size_t i = 0; i < n; ++i)
+            camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
+        WaveCounters counters;
+        shade_waves(world, camera, settings.max_depth, out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
     };

@@ -1,7 +1,7 @@
 #pragma once
-// The renderer: the adaptive sampler's batches of sample positions become camera packets of W
-// rays, traced through the BVH packet kernels and shaded (Whitted: point lights, hard shadows,
-// mirrors; secondary rays one at a time until shading batches them).
+// The renderer: the adaptive sampler's batches of sample positions become streams of camera
+// rays traced in packets of W through the BVH, shaded in waves (Whitted: point lights, hard
+// shadows, mirrors) whose shadow and mirror rays are traced as packet streams too.
 
 #include <cstdint>
 #include <string>

@@ -8,7 +8,10 @@
 #include "core/error.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
+#include "core/render/camera.h"
 #include "core/render/render.h"
+#include "core/render/wavefront.h"
+#include "core/render/whitted.h"
 #include "scene/builtin.h"
 
 #include "catch2/catch.hpp"
@@ -74,4 +77,30 @@ TEST_CASE("renderer settings are checked before any work", "[render][errors]") {
     s = small(8, 8);
     s.sampling.spp_max = 3;
     CHECK_THROWS_AS(render(world, s), Error);
+}
+
+TEST_CASE("wave shading agrees with shading one ray at a time", "[render][wavefront]") {
+    // The per-ray recursion (whitted_shade_hit) is the oracle: same terms, another order of sums.
+    const World world = scene::builtin_scene("test");
+    RayStream camera;
+    const int w = 96, h = 72;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            camera.push(camera_rays<1>(world.camera, w, h, float(x) + 0.37f, float(y) + 0.61f));
+    std::vector<Vec3> waves(camera.size());
+    WaveCounters wc;
+    shade_waves(world, camera, 4, waves.data(), wc);
+    WhittedCounters rc;
+    double worst = 0;
+    for (std::size_t i = 0; i < camera.size(); ++i) {
+        const Ray r = camera.ray(i);
+        const Vec3 one = whitted_shade_hit(world, r, world.geometry.intersect1(r), 0, 4, rc);
+        for (int k = 0; k < 3; ++k)
+            worst = std::max(worst, double(std::fabs(one[k] - waves[i][k])) /
+                                        std::max(1.0, double(std::fabs(one[k]))));
+    }
+    CHECK(worst < 1e-5);
+    CHECK(wc.shadow == rc.shadow);
+    CHECK(wc.reflection == rc.reflection);
+    CHECK(wc.reflection > 0); // the mirror sphere is in view
 }

@@ -1,0 +1,97 @@
+#include "core/render/wavefront.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/math/offset.h"
+
+namespace pips {
+
+namespace {
+
+/// A wave's rays: the ray, which sample it belongs to, and the weight the sample sees it with.
+struct Wave {
+    RayStream rays;
+    std::vector<std::uint32_t> owner;
+    std::vector<Vec3> weight;
+
+    void clear() { rays.clear(), owner.clear(), weight.clear(); }
+    void push(const Ray& r, std::uint32_t o, const Vec3& w) {
+        rays.push(r), owner.push_back(o), weight.push_back(w);
+    }
+};
+
+/// Per thread, reused call after call: the buffers of the waves, so a batch allocates nothing.
+struct Scratch {
+    Wave current, next;
+    std::vector<Wave> shadow; ///< one per light; weight holds the light's unshadowed term
+    HitStream hits;
+    std::vector<std::uint8_t> blocked;
+};
+
+} // namespace
+
+void shade_waves(const World& world, const RayStream& camera, int max_depth, Vec3* out,
+                 WaveCounters& counters) {
+    thread_local Scratch scratch;
+    const std::size_t n = camera.size(), lights = world.lights.size();
+    std::fill(out, out + n, Vec3{0, 0, 0});
+    Wave& wave = scratch.current;
+    wave.clear();
+    for (std::size_t i = 0; i < n; ++i) wave.push(camera.ray(i), std::uint32_t(i), Vec3{1, 1, 1});
+    // One shadow stream per light: rays to one point from neighbouring samples make coherent
+    // packets, rays to two lights in turn would not (mixed octants).
+    scratch.shadow.resize(lights);
+    HitStream& hits = scratch.hits;
+    for (int depth = 0; depth <= max_depth && wave.rays.size() > 0; ++depth) {
+        world.geometry.intersect(wave.rays, hits);
+        for (Wave& s : scratch.shadow) s.clear();
+        Wave& next = scratch.next;
+        next.clear();
+        for (std::size_t i = 0; i < wave.rays.size(); ++i) {
+            const Vec3& w = wave.weight[i];
+            Vec3& colour = out[wave.owner[i]];
+            if (hits.prim[i] < 0) {
+                colour += w * world.background;
+                continue;
+            }
+            Hit hit;
+            hit.t = hits.t[i], hit.prim = hits.prim[i], hit.kind = hits.kind[i];
+            hit.ng = {hits.ngx[i], hits.ngy[i], hits.ngz[i]};
+            const Ray ray = wave.rays.ray(i);
+            const Material& m = world.materials[std::size_t(world.material_of(hit))];
+            // The geometric normal, turned toward the viewer: both faces of a surface are lit.
+            const Vec3 nrm = dot(hit.ng, ray.dir) > 0.0f ? -hit.ng : hit.ng;
+            const Vec3 origin = offset_ray_origin<1>(ray.at(hit.t), nrm);
+            const Vec3 view = normalize(-ray.dir);
+            colour += w * (m.emissive + m.ambient * world.ambient_light);
+            const float exponent = std::max(1.0f, 128.0f * m.shininess);
+            const bool specular = max_component(m.specular) > 0.0f;
+            for (std::size_t j = 0; j < lights; ++j) {
+                const PointLight& light = world.lights[j];
+                const Vec3 to_light = light.position - origin;
+                if (dot(nrm, to_light) <= 0.0f) continue;
+                const Vec3 l = normalize(to_light);
+                Vec3 seen = m.diffuse * light.intensity * dot(nrm, l);
+                const float n_dot_h = dot(nrm, normalize(l + view));
+                if (specular && n_dot_h > 0.0f)
+                    seen += m.specular * light.intensity * std::pow(n_dot_h, exponent);
+                scratch.shadow[j].push(Ray{origin, to_light, 0.0f, 1.0f}, wave.owner[i], w * seen);
+            }
+            if (depth < max_depth && max_component(m.specular) > 1.0f / 256.0f)
+                next.push(Ray{origin, ray.dir - nrm * (2.0f * dot(ray.dir, nrm)), 0.0f, kInf},
+                          wave.owner[i], w * m.specular);
+        }
+        for (Wave& s : scratch.shadow) {
+            world.geometry.occluded(s.rays, scratch.blocked);
+            for (std::size_t i = 0; i < s.rays.size(); ++i)
+                if (!scratch.blocked[i]) out[s.owner[i]] += s.weight[i];
+            counters.shadow += s.rays.size();
+        }
+        counters.reflection += next.rays.size();
+        std::swap(scratch.current, scratch.next);
+    }
+}
+
+} // namespace pips
