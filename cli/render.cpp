@@ -24,6 +24,8 @@
 #include "core/image/metrics.h"
 #include "core/io/atomic_file.h"
 #include "scene/builtin.h"
+#include "scene/compile.h"
+#include "scene/load.h"
 
 namespace pips::cli {
 
@@ -140,12 +142,24 @@ int run_render(RenderOptions o) {
         bad_setting(e.what());
     }
     const std::string name = o.scene.empty() ? scene::builtin_names().front() : o.scene;
+    // A built-in name, else a scene file when it looks like one (else the built-in error, which
+    // lists the scenes there are).
+    const auto& names = scene::builtin_names();
+    std::error_code ec;
+    const bool is_file = std::find(names.begin(), names.end(), name) == names.end() &&
+                         (name.find('/') != std::string::npos ||
+                          name.find('.') != std::string::npos || std::filesystem::exists(name, ec));
+    const std::string stem = is_file ? std::filesystem::path(name).stem().string() : name;
     std::vector<std::string> outputs = o.outputs;
     if (outputs.empty()) {
         std::filesystem::create_directories("out");
-        outputs = {"out/" + name + ".png", "out/" + name + ".exr"};
+        outputs = {"out/" + stem + ".png", "out/" + stem + ".exr"};
     }
-    const World world = scene::builtin_scene(name);
+    const auto warn = [](const scene::Warning& w) {
+        std::cerr << scene::format_warning(w) << "\n";
+    };
+    const World world = is_file ? scene::compile_scene(scene::load_scene(name, {}, warn), warn)
+                                : scene::builtin_scene(name);
 
     std::unique_ptr<tbb::global_control> limit;
     if (o.threads > 0)
@@ -220,7 +234,7 @@ Run add_render(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to image files");
     cmd->add_option("scene", o->scene,
                     "Built-in scene name (default: " + scene::builtin_names().front() +
-                        "; --list shows them)");
+                        "; --list shows them) or an Open Inventor .iv file");
     cmd->add_option("-o,--output", o->outputs,
                     "Output file, by extension .png (8-bit sRGB), .exr (half RGB + AOVs) or .ppm; "
                     "repeatable (default: out/SCENE.png and out/SCENE.exr)")

@@ -1,0 +1,133 @@
+#include "scene/compile.h"
+
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
+
+namespace pips::scene {
+
+namespace {
+
+/// Sends each kind of warning once, at its first occurrence.
+class OnceWarner {
+public:
+    OnceWarner(const WarningSink& sink, std::string file) : sink_(sink), file_(std::move(file)) {}
+    void operator()(const std::string& kind, SourcePos pos, const std::string& message) {
+        if (!sink_ || !seen_.insert(kind).second) return;
+        sink_({file_, pos, message});
+    }
+
+private:
+    const WarningSink& sink_;
+    std::string file_;
+    std::set<std::string> seen_;
+};
+
+} // namespace
+
+World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildReport* report) {
+    OnceWarner once(warn, d.source);
+    WorldInput w;
+    w.name = d.source;
+    for (const scene::Material& m : d.materials) {
+        pips::Material out;
+        out.ambient = m.ambient, out.diffuse = m.diffuse, out.specular = m.specular;
+        out.emissive = m.emissive, out.shininess = m.shininess;
+        w.materials.push_back(out);
+        if (m.transparency > 0.0f)
+            once("transparency", {},
+                 "transparency is not rendered yet (material of '" + m.name + "' drawn opaque)");
+        for (const TextureMap& map : m.maps)
+            if (!map.path.empty())
+                once("texture", {},
+                     "texture maps are not rendered yet ('" + map.path + "' of '" + m.name +
+                         "' ignored)");
+    }
+    if (w.materials.empty()) w.materials.push_back({});
+    const auto material = [&](std::uint32_t i) { return i < w.materials.size() ? int(i) : 0; };
+    for (const Mesh& mesh : d.meshes) {
+        if (mesh.csg_operand) continue;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            const auto& tri = mesh.triangles[t];
+            w.geometry.triangles.push_back(
+                {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]});
+            w.triangle_material.push_back(
+                material(t < mesh.triangle_materials.size() ? mesh.triangle_materials[t] : 0));
+        }
+    }
+    for (const Shape& s : d.shapes) {
+        if (s.csg_operand) continue;
+        const int m = material(s.part_materials[0]);
+        switch (s.kind) {
+        case ShapeKind::sphere:
+            w.geometry.spheres.push_back({s.object_to_world, s.radius});
+            w.sphere_material.push_back(m);
+            break;
+        case ShapeKind::cylinder:
+            w.geometry.cylinders.push_back({s.object_to_world, s.radius, s.height});
+            w.cylinder_material.push_back(m);
+            if (s.cylinder_parts != kCylinderAll)
+                once("parts", s.pos,
+                     "cylinder parts are not rendered separately yet ('" + s.name +
+                         "' drawn whole)");
+            break;
+        case ShapeKind::cube:
+            w.geometry.boxes.push_back({s.object_to_world, s.size});
+            w.box_material.push_back(m);
+            break;
+        }
+    }
+    for (const CsgTree& t : d.csg_trees)
+        once("csg", t.pos, "CSG trees are not rendered yet ('" + t.name + "' left out)");
+    if (w.geometry.triangles.empty() && w.geometry.spheres.empty() &&
+        w.geometry.cylinders.empty() && w.geometry.boxes.empty())
+        throw Error(d.source + ": nothing to render (no shapes or meshes outside CSG trees)");
+
+    const AABB box = bounds(d);
+    const Vec3 centre = (box.lo + box.hi) * 0.5f;
+    const float radius = std::max(0.5f * length(box.hi - box.lo), 1e-6f);
+    for (const Light& l : d.lights) {
+        const Vec3 power = l.colour * l.intensity;
+        switch (l.kind) {
+        case LightKind::point:
+            w.lights.push_back({l.position, power});
+            break;
+        case LightKind::spot:
+            w.lights.push_back({l.position, power});
+            once("spot", l.pos, "spot lights are drawn as point lights yet (no cone)");
+            break;
+        case LightKind::directional:
+            // Far enough that its rays are nearly parallel over the scene.
+            w.lights.push_back({centre - l.direction * (1e3f * radius), power});
+            once("directional", l.pos, "directional lights are drawn as distant point lights yet");
+            break;
+        case LightKind::area:
+            w.lights.push_back({l.corner + (l.edge_u + l.edge_v) * 0.5f, power});
+            once("area", l.pos,
+                 "area lights are drawn as point lights at their centre yet "
+                 "(hard shadows)");
+            break;
+        }
+    }
+    if (d.camera) {
+        const scene::Camera& c = *d.camera;
+        w.camera.position = c.position;
+        w.camera.forward = c.forward;
+        w.camera.up = c.up;
+        w.camera.right = normalize(cross(c.forward, c.up));
+        w.camera.height_angle = c.height_angle;
+    } else {
+        const float angle = 0.785398f;
+        w.camera = pips::Camera::look_at(centre + Vec3{0, 0, radius / std::sin(0.5f * angle)},
+                                         centre, {0, 1, 0}, angle);
+    }
+    if (w.lights.empty()) {
+        // As Inventor's viewers do: a headlight.
+        w.lights.push_back({w.camera.position, {1, 1, 1}});
+        once("headlight", {}, "no lights: a headlight at the camera");
+    }
+    return build_world(std::move(w), {}, report);
+}
+
+} // namespace pips::scene
