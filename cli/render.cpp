@@ -110,7 +110,11 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
          ", \"reflection\": " + std::to_string(r.reflection_rays) +
          ", \"refraction\": 0, \"total\": " + std::to_string(total) + "},\n";
     j += "  \"samples_per_pixel\": {\"mean\": " + json_number(r.mean_spp) +
-         ", \"max\": " + std::to_string(r.max_spp) + "},\n";
+         ", \"max\": " + std::to_string(r.max_spp) + ", \"histogram\": {";
+    for (std::size_t k = 0; k < r.spp_histogram.size(); ++k)
+        j += (k ? ", \"" : "\"") + std::to_string(1u << (2 * k)) +
+             "\": " + std::to_string(r.spp_histogram[k]);
+    j += "}},\n";
     j += "  \"levels\": " + std::to_string(r.levels) + "\n}\n";
     write_atomically(path, [&](const std::string& temp) {
         std::ofstream out(temp, std::ios::binary);
@@ -197,14 +201,14 @@ int run_render(RenderOptions o) {
         write_image(image, path);
         std::cout << path << "\n";
     }
-    // The spp AOV also as a picture, next to the first output.
+    // The spp and cost AOVs also as pictures (log scale), next to the first output.
     for (const Image::Channel& c : image.channels) {
-        if (c.name != "spp") continue;
+        if (c.name != "spp" && c.name != "cost") continue;
         const std::filesystem::path first(outputs.front());
         const std::string path =
-            (first.parent_path() / (first.stem().string() + ".spp.png")).string();
-        write_image(heat_map(c.values, image.width, image.height, 1.0f,
-                             float(std::max(report.max_spp, 2u)), true),
+            (first.parent_path() / (first.stem().string() + "." + c.name + ".png")).string();
+        const float top = *std::max_element(c.values.begin(), c.values.end());
+        write_image(heat_map(c.values, image.width, image.height, 1.0f, std::max(top, 2.0f), true),
                     path);
         std::cout << path << "\n";
     }
@@ -213,16 +217,21 @@ int run_render(RenderOptions o) {
                     rmse(image, reference), psnr(image, reference));
     if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads);
     if (!o.quiet) {
+        std::string histogram;
+        for (std::size_t k = 0; k < report.spp_histogram.size(); ++k)
+            if (report.spp_histogram[k])
+                histogram += " <=" + std::to_string(1u << (2 * k)) + ":" +
+                             std::to_string(report.spp_histogram[k]);
         const double rays =
             double(report.camera_rays + report.shadow_rays + report.reflection_rays);
-        std::fprintf(stderr,
-                     "pips render: %s %dx%d, %d-%d spp (mean %.2f, max %u), %d thread%s: %.3f s, "
-                     "%.2f Mrays/s (camera %llu, shadow %llu, reflection %llu)\n",
-                     name.c_str(), o.width, o.height, o.spp_min, o.spp_max, report.mean_spp,
-                     report.max_spp, threads, threads == 1 ? "" : "s", report.seconds,
-                     rays / report.seconds * 1e-6, (unsigned long long)report.camera_rays,
-                     (unsigned long long)report.shadow_rays,
-                     (unsigned long long)report.reflection_rays);
+        std::fprintf(
+            stderr,
+            "pips render: %s %dx%d, %d-%d spp (mean %.2f, max %u), %d thread%s: %.3f s, "
+            "%.2f Mrays/s (camera %llu, shadow %llu, reflection %llu); pixels by samples%s\n",
+            name.c_str(), o.width, o.height, o.spp_min, o.spp_max, report.mean_spp, report.max_spp,
+            threads, threads == 1 ? "" : "s", report.seconds, rays / report.seconds * 1e-6,
+            (unsigned long long)report.camera_rays, (unsigned long long)report.shadow_rays,
+            (unsigned long long)report.reflection_rays, histogram.c_str());
     }
     return 0;
 }
@@ -282,7 +291,9 @@ Run add_render(CLI::App& app) {
     cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
-    cmd->add_option("--aov", o->aovs, "Extra EXR channel: spp, depth, normal (repeatable)")
+    cmd->add_option("--aov", o->aovs,
+                    "Extra EXR channel: spp, depth, normal, albedo, cost (repeatable; spp and "
+                    "cost also as heat maps STEM.spp.png, STEM.cost.png)")
         ->check(CLI::IsMember(render_aov_names()));
     cmd->add_flag("--list", o->list, "List the built-in scenes and exit");
     cmd->add_flag("-q,--quiet", o->quiet, "No statistics line on stderr");

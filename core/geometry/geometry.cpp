@@ -203,7 +203,9 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
 
 /// The same from the root of the 8-wide tree: one ray tests all children of a node at once and
 /// visits the hit ones nearest first, skipping any whose entry lies beyond the closest hit.
-template <bool kAny>
+/// kCount: count node visits and primitive tests into *stats in any build (the cost AOV), not
+/// only where PIPS_STATS is defined.
+template <bool kAny, bool kCount = false>
 bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
     using F = vfloat<bvh::kWide>;
     const Vec3 rdir = safe_rcp1(ray.dir);
@@ -234,6 +236,7 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
         if (cur.meta != 0) {
             const int count = int(cur.meta & 0xffu);
             PIPS_STAT(stats, prim_tests, std::uint64_t(count));
+            if constexpr (kCount) stats->prim_tests += std::uint64_t(count);
             if (leaf_hit1<kAny>(d, cur.child, count, PrimKind((cur.meta >> 8) & 0xffu), ray, tri,
                                 hit)) {
                 if constexpr (kAny) return true;
@@ -242,6 +245,7 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
         } else {
             const bvh::WideNode& n = d.wide[cur.child];
             PIPS_STAT(stats, node_visits, 1);
+            if constexpr (kCount) stats->node_visits += 1;
             // The near plane of each axis is the one the ray's direction meets first (lo for a
             // positive component), so no per-child min/max of the two slab distances is needed.
             const float* planes = reinterpret_cast<const float*>(&n);
@@ -706,6 +710,19 @@ Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
     trace1<false>(*data_, r, h, stats);
     finish_hit(*data_, h);
     return h;
+}
+
+bvh::TraversalStats Geometry::count1(const Ray& ray) const {
+    bvh::TraversalStats s;
+    s.rays = 1;
+    if (data_->nodes.empty() || !finite_rays<1>(ray)) return s;
+    Ray r = ray;
+    Hit h = miss_hits<1>(ray.tmax);
+    if (data_->wide.empty())
+        traverse1<false>(*data_, r, 0, h, &s); // counts only where PIPS_STATS is defined
+    else
+        traverse_wide1<false, true>(*data_, r, h, &s);
+    return s;
 }
 
 bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {

@@ -37,6 +37,9 @@ public:
     /// with a non-finite origin, direction or tmin, a NaN tmax, or a zero direction hits nothing
     /// (t = +inf). Triangles with a non-finite vertex are dropped by build.
     Hit intersect1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;
+    /// The work of intersect1 on this ray, counted in any build: node visits and primitive
+    /// tests (for the cost AOV; the kernels themselves count only with PIPS_STATS).
+    bvh::TraversalStats count1(const Ray& ray) const;
     /// Whether anything is hit in (ray.tmin, ray.tmax].
     bool occluded1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;
 

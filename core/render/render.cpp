@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 
+#include <tbb/parallel_for.h>
+
 #include "core/error.h"
 #include "core/render/camera.h"
 #include "core/render/wavefront.h"
@@ -11,14 +13,15 @@
 namespace pips {
 
 const std::vector<std::string>& render_aov_names() {
-    static const std::vector<std::string> names = {"spp", "depth", "normal"};
+    static const std::vector<std::string> names = {"spp", "depth", "normal", "albedo", "cost"};
     return names;
 }
 
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,
              const LevelImage& on_level, const SampleProgress& progress) {
     check_adaptive_settings(settings.sampling);
-    bool want_spp = false, want_depth = false, want_normal = false;
+    bool want_spp = false, want_depth = false, want_normal = false, want_albedo = false,
+         want_cost = false;
     for (const std::string& aov : settings.aovs) {
         if (aov == "spp")
             want_spp = true;
@@ -26,8 +29,12 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
             want_depth = true;
         else if (aov == "normal")
             want_normal = true;
+        else if (aov == "albedo")
+            want_albedo = true;
+        else if (aov == "cost")
+            want_cost = true;
         else
-            throw Error("unknown AOV '" + aov + "' (known: spp, depth, normal)");
+            throw Error("unknown AOV '" + aov + "' (known: spp, depth, normal, albedo, cost)");
     }
     const auto start = std::chrono::steady_clock::now();
     const int w = settings.sampling.width, h = settings.sampling.height;
@@ -51,8 +58,8 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         std::vector<float>& spp = image.add_channel("spp");
         for (std::size_t i = 0; i < pixels; ++i) spp[i] = float(result.samples_in_pixel[i]);
     }
-    if (want_depth || want_normal) {
-        // From the ray through each pixel's centre, in packets of W pixels along a row.
+    if (want_depth || want_normal || want_albedo || want_cost) {
+        // From the ray through each pixel's centre.
         float* depth = want_depth ? image.add_channel("depth").data() : nullptr;
         float* normal[3] = {nullptr, nullptr, nullptr};
         if (want_normal) {
@@ -60,7 +67,14 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
             normal[1] = image.add_channel("normal.Y").data();
             normal[2] = image.add_channel("normal.Z").data();
         }
-        for (int y = 0; y < h; ++y)
+        float* albedo[3] = {nullptr, nullptr, nullptr};
+        if (want_albedo) {
+            albedo[0] = image.add_channel("albedo.R").data();
+            albedo[1] = image.add_channel("albedo.G").data();
+            albedo[2] = image.add_channel("albedo.B").data();
+        }
+        float* cost = want_cost ? image.add_channel("cost").data() : nullptr;
+        tbb::parallel_for(0, h, [&](int y) {
             for (int x = 0; x < w; ++x) {
                 const Ray centre =
                     camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
@@ -70,7 +84,18 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
                 const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
                 if (depth) depth[i] = found ? hit.t : kInf;
                 for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
+                if (albedo[0]) {
+                    const Vec3 a =
+                        found ? world.materials[std::size_t(world.material_of(hit))].diffuse
+                              : Vec3{0, 0, 0};
+                    for (int k = 0; k < 3; ++k) albedo[k][i] = a[k];
+                }
+                if (cost) {
+                    const bvh::TraversalStats t = world.geometry.count1(centre);
+                    cost[i] = float(t.node_visits + t.prim_tests);
+                }
             }
+        });
     }
     if (report) {
         report->camera_rays = result.samples;
@@ -80,7 +105,13 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         report->levels = result.levels;
         std::uint64_t total = 0;
         std::uint32_t most = 0;
-        for (std::uint32_t n : result.samples_in_pixel) total += n, most = std::max(most, n);
+        report->spp_histogram.assign(kSppBins, 0);
+        for (std::uint32_t n : result.samples_in_pixel) {
+            total += n, most = std::max(most, n);
+            int bin = 0;
+            while (bin + 1 < kSppBins && n > (1u << (2 * bin))) ++bin;
+            ++report->spp_histogram[std::size_t(bin)];
+        }
         report->mean_spp = pixels ? double(total) / double(pixels) : 0.0;
         report->max_spp = most;
         report->seconds =

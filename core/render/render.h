@@ -14,10 +14,15 @@
 namespace pips {
 
 struct RenderSettings {
-    AdaptiveSettings sampling;     ///< image size, samples per pixel, thresholds, seed
-    int max_depth = 4;             ///< mirror bounces
-    std::vector<std::string> aovs; ///< extra channels: "spp", "depth", "normal"
+    AdaptiveSettings sampling; ///< image size, samples per pixel, thresholds, seed
+    int max_depth = 4;         ///< mirror bounces
+    /// Extra channels: "spp" (samples per pixel), and from each pixel's centre ray "depth",
+    /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
+    /// primitive tests).
+    std::vector<std::string> aovs;
 };
+
+inline constexpr int kSppBins = 6; ///< 1, 4, 16, 64, 256, 1024 samples per pixel
 
 struct RenderReport {
     std::uint64_t camera_rays = 0;
@@ -26,6 +31,9 @@ struct RenderReport {
     std::uint64_t samples = 0;
     double mean_spp = 0.0;
     std::uint32_t max_spp = 0;
+    /// Pixels by samples: bin k counts those with more than 4^(k-1) and at most 4^k samples
+    /// (bin 0: exactly 1), k = 0 .. kSppBins - 1.
+    std::vector<std::uint64_t> spp_histogram;
     int levels = 0;
     double seconds = 0.0;
 };

@@ -72,7 +72,7 @@ TEST_CASE("the renderer gives one image for any thread count", "[render]") {
 TEST_CASE("renderer settings are checked before any work", "[render][errors]") {
     const World world = scene::builtin_scene("test");
     RenderSettings s = small(8, 8);
-    s.aovs = {"albedo"};
+    s.aovs = {"sparkle"};
     CHECK_THROWS_WITH(render(world, s), Catch::Contains("unknown AOV"));
     s = small(8, 8);
     s.sampling.spp_max = 3;
@@ -103,4 +103,37 @@ TEST_CASE("wave shading agrees with shading one ray at a time", "[render][wavefr
     CHECK(wc.shadow == rc.shadow);
     CHECK(wc.reflection == rc.reflection);
     CHECK(wc.reflection > 0); // the mirror sphere is in view
+}
+
+TEST_CASE("albedo and cost AOVs describe each pixel's centre ray", "[render][aov]") {
+    const World world = scene::builtin_scene("test");
+    RenderSettings s = small(40, 30);
+    s.sampling.spp_max = 1;
+    s.aovs = {"albedo", "cost"};
+    const Image image = render(world, s);
+    REQUIRE(image.channels.size() == 4);
+    CHECK(image.channels[0].name == "albedo.R");
+    CHECK(image.channels[3].name == "cost");
+    double hit_cost = 0, miss_cost = 0;
+    int hits = 0, misses = 0;
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 40; ++x) {
+            const std::size_t i = std::size_t(y) * 40 + std::size_t(x);
+            const Ray r = camera_rays<1>(world.camera, 40, 30, float(x) + 0.5f, float(y) + 0.5f);
+            const Hit hit = world.geometry.intersect1(r);
+            const float cost = image.channels[3].values[i];
+            if (hit.prim >= 0) {
+                const Vec3 d = world.materials[std::size_t(world.material_of(hit))].diffuse;
+                CHECK(image.channels[0].values[i] == d.x);
+                CHECK(image.channels[2].values[i] == d.z);
+                hit_cost += cost, ++hits;
+            } else {
+                CHECK(image.channels[1].values[i] == 0.0f);
+                miss_cost += cost, ++misses;
+            }
+            CHECK(cost >= 1.0f); // the root at least
+        }
+    REQUIRE(hits > 0);
+    REQUIRE(misses > 0);
+    CHECK(hit_cost / hits > miss_cost / misses); // hits do more work than rays into the sky
 }
