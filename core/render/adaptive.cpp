@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
+#include <type_traits>
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
@@ -23,11 +25,13 @@ constexpr int kBlock = 4;    ///< samples are batched in 4x4 blocks of cells
 /// that are regions of the grid's depth (the others repeat a coarser region); `split` is the
 /// level's decision.
 struct Cell {
-    Vec3 colour{0, 0, 0};
-    float x = 0, y = 0;
-    bool region = false;
-    bool split = false;
+    Vec3 colour;
+    float x, y;
+    bool region;
+    bool split;
 };
+static_assert(std::is_trivially_default_constructible_v<Cell>,
+              "the grids below pixels are allocated without initializing them");
 
 int log4_of(int n) {
     for (int k = 0, p = 1; k <= kMaxDepth; ++k, p *= 4)
@@ -209,15 +213,17 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     // grid is now the pixel level: one region per pixel. Each pixel keeps its finest grid of
     // cells (4^depth of them, depth < dmax) in the arena of that depth.
     const std::size_t pixels = std::size_t(W) * std::size_t(H);
-    std::vector<Cell> arena[kMaxDepth + 1];
-    arena[0] = std::move(grid);
-    for (Cell& c : arena[0]) c.region = true;
+    for (Cell& c : grid) c.region = true, c.split = false;
+    // arena[0] is the pixel grid; deeper arenas are written whole by the split pass before
+    // anything reads them, so they are allocated uninitialized.
+    std::unique_ptr<Cell[]> deeper[kMaxDepth + 1];
+    Cell* arena[kMaxDepth + 1] = {grid.data()};
     std::vector<std::uint8_t> depth(pixels, 0);
     std::vector<std::uint32_t> offset(pixels);
     for (std::size_t p = 0; p < pixels; ++p) offset[p] = std::uint32_t(p);
     std::vector<double> sum(pixels * 3);
     for (std::size_t p = 0; p < pixels; ++p)
-        for (int k = 0; k < 3; ++k) sum[3 * p + std::size_t(k)] = arena[0][p].colour[k];
+        for (int k = 0; k < 3; ++k) sum[3 * p + std::size_t(k)] = grid[p].colour[k];
     result.samples_in_pixel.assign(pixels, 1);
 
     // The colour at depth-d cell (gx, gy) of the whole image: the finest region covering it.
@@ -237,102 +243,117 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         on_level(level, levels, img);
     };
 
-    for (int d = 0; d < dmax; ++d) {
+    // The pixels that have regions of the current depth, in 4x4 blocks (so that a run of them
+    // makes coherent batches); at depth 0 all of them.
+    std::vector<std::uint32_t> active;
+    active.reserve(pixels);
+    for (int by = 0; by < H; by += kBlock)
+        for (int bx = 0; bx < W; bx += kBlock)
+            for (int y = by; y < std::min(by + kBlock, H); ++y)
+                for (int x = bx; x < std::min(bx + kBlock, W); ++x)
+                    active.push_back(
+                        std::uint32_t(std::size_t(y) * std::size_t(W) + std::size_t(x)));
+    constexpr std::size_t kChunk = 256; // pixels per parallel task
+    for (int d = 0; d < dmax; ++d) {    // every level, so the preview sees each
         const int side = 1 << d;
         const bool forced = d < dmin;
         const int level = P + d + 1;
         // Decide, for every region of depth d, from the finished samples of depth d.
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 256), [&](const auto& r) {
-            for (std::size_t p = r.begin(); p != r.end(); ++p) {
-                if (depth[p] != d) continue;
-                const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
-                Cell* g = &arena[d][offset[p]];
-                for (int sy = 0; sy < side; ++sy)
-                    for (int sx = 0; sx < side; ++sx) {
-                        Cell& c = g[sy * side + sx];
-                        if (!c.region) continue;
-                        if (forced) {
-                            c.split = true;
-                            continue;
-                        }
-                        Vec3 around[9];
-                        int n = 0;
-                        const int gx = px * side + sx, gy = py * side + sy;
-                        for (int oy = -1; oy <= 1; ++oy)
-                            for (int ox = -1; ox <= 1; ++ox) {
-                                const int x = gx + ox, y = gy + oy;
-                                if (x < 0 || y < 0 || x >= W * side || y >= H * side) continue;
-                                around[n++] = colour_at(d, x, y);
+        std::vector<std::uint8_t> splits(active.size(), 0);
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, active.size(), kChunk), [&](const auto& r) {
+                for (std::size_t a = r.begin(); a != r.end(); ++a) {
+                    const std::size_t p = active[a];
+                    const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
+                    Cell* g = &arena[d][offset[p]];
+                    bool any = false;
+                    for (int sy = 0; sy < side; ++sy)
+                        for (int sx = 0; sx < side; ++sx) {
+                            Cell& c = g[sy * side + sx];
+                            if (!c.region) continue;
+                            if (forced) {
+                                c.split = any = true;
+                                continue;
                             }
-                        c.split = diverges(around, n, s.contrast);
-                    }
-            }
-        });
-        // Allocate the next depth's grids (none at the last depth: nothing reads them).
+                            Vec3 around[9];
+                            int n = 0;
+                            const int gx = px * side + sx, gy = py * side + sy;
+                            for (int oy = -1; oy <= 1; ++oy)
+                                for (int ox = -1; ox <= 1; ++ox) {
+                                    const int x = gx + ox, y = gy + oy;
+                                    if (x < 0 || y < 0 || x >= W * side || y >= H * side) continue;
+                                    around[n++] = colour_at(d, x, y);
+                                }
+                            c.split = diverges(around, n, s.contrast);
+                            any |= c.split;
+                        }
+                    splits[a] = any;
+                }
+            });
+        // The pixels that split, and their next depth's grids (none at the last depth: nothing
+        // reads them).
         const bool keep = d + 1 < dmax;
         const std::size_t child_cells = std::size_t(4) << (2 * d);
-        std::vector<std::uint8_t> splits(pixels, 0);
-        std::size_t grids = 0;
-        std::vector<std::uint32_t> next_offset(pixels, 0);
-        for (std::size_t p = 0; p < pixels; ++p) {
-            if (depth[p] != d) continue;
-            const Cell* g = &arena[d][offset[p]];
-            for (int i = 0; i < side * side; ++i)
-                if (g[i].region && g[i].split) {
-                    splits[p] = 1;
-                    break;
-                }
-            if (splits[p] && keep) next_offset[p] = std::uint32_t(grids++ * child_cells);
+        std::vector<std::uint32_t> next;
+        for (std::size_t a = 0; a < active.size(); ++a)
+            if (splits[a]) next.push_back(active[a]);
+        std::vector<std::uint32_t> next_offset(next.size());
+        for (std::size_t i = 0; i < next.size(); ++i)
+            next_offset[i] = std::uint32_t(i * child_cells);
+        if (keep) {
+            deeper[d + 1] = std::make_unique_for_overwrite<Cell[]>(next.size() * child_cells);
+            arena[d + 1] = deeper[d + 1].get();
         }
-        if (keep) arena[d + 1].assign(grids * child_cells, Cell{});
         const int cside = 2 * side;
         const float csize = 1.0f / float(cside);           // pixels per side of a child cell
         const double weight = 1.0 / double(cside * cside); // a child's share of its pixel
-        for_cells(
-            W, H, s.tile,
-            [&](int px, int py, Batch& batch) {
-                const std::size_t p = std::size_t(py) * std::size_t(W) + std::size_t(px);
-                if (!splits[p]) return;
-                const Cell* g = &arena[d][offset[p]];
-                Cell* out = keep ? &arena[d + 1][next_offset[p]] : nullptr;
-                for (int sy = 0; sy < side; ++sy)
-                    for (int sx = 0; sx < side; ++sx) {
-                        const Cell& parent = g[sy * side + sx];
-                        const bool split = parent.region && parent.split;
-                        for (int q = 0; q < 4; ++q) {
-                            const int cx = 2 * sx + (q & 1), cy = 2 * sy + (q >> 1);
-                            Cell* c = keep ? &out[cy * cside + cx] : nullptr;
-                            if (c) *c = parent, c->split = false, c->region = split;
-                            if (!split) continue;
-                            // The child the parent's sample fell in keeps it.
-                            if (int((parent.x - float(px)) * float(cside)) == cx &&
-                                int((parent.y - float(py)) * float(cside)) == cy)
-                                continue;
-                            const std::uint64_t gx =
-                                std::uint64_t(px) * std::uint64_t(cside) + std::uint64_t(cx);
-                            const std::uint64_t gy =
-                                std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
-                            const std::uint64_t key = gy << 32 | gx;
-                            const float x =
-                                jitter(float(px) + float(cx) * csize, csize,
-                                       hash_uniform(s.seed, std::uint64_t(level), key, 0));
-                            const float y =
-                                jitter(float(py) + float(cy) * csize, csize,
-                                       hash_uniform(s.seed, std::uint64_t(level), key, 1));
-                            if (c) c->x = x, c->y = y;
-                            batch.add(x, y, {c, p, weight, parent.colour});
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
+            [&](const auto& r) {
+                Batch batch;
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const std::size_t p = next[i];
+                    const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
+                    const Cell* g = &arena[d][offset[p]];
+                    Cell* out = keep ? &arena[d + 1][next_offset[i]] : nullptr;
+                    for (int sy = 0; sy < side; ++sy)
+                        for (int sx = 0; sx < side; ++sx) {
+                            const Cell& parent = g[sy * side + sx];
+                            const bool split = parent.region && parent.split;
+                            for (int q = 0; q < 4; ++q) {
+                                const int cx = 2 * sx + (q & 1), cy = 2 * sy + (q >> 1);
+                                Cell* c = keep ? &out[cy * cside + cx] : nullptr;
+                                if (c) *c = parent, c->split = false, c->region = split;
+                                if (!split) continue;
+                                // The child the parent's sample fell in keeps it.
+                                if (int((parent.x - float(px)) * float(cside)) == cx &&
+                                    int((parent.y - float(py)) * float(cside)) == cy)
+                                    continue;
+                                const std::uint64_t gx =
+                                    std::uint64_t(px) * std::uint64_t(cside) + std::uint64_t(cx);
+                                const std::uint64_t gy =
+                                    std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
+                                const std::uint64_t key = gy << 32 | gx;
+                                const float x =
+                                    jitter(float(px) + float(cx) * csize, csize,
+                                           hash_uniform(s.seed, std::uint64_t(level), key, 0));
+                                const float y =
+                                    jitter(float(py) + float(cy) * csize, csize,
+                                           hash_uniform(s.seed, std::uint64_t(level), key, 1));
+                                if (c) c->x = x, c->y = y;
+                                batch.add(x, y, {c, p, weight, parent.colour});
+                            }
                         }
-                    }
-            },
-            [&](Batch& batch) {
+                }
                 batch.shade(shade, sum.data(), result.samples_in_pixel.data());
                 const std::uint64_t done = shaded += batch.x.size();
                 if (progress) progress(level, levels, done);
-            });
-        if (keep) {
-            for (std::size_t p = 0; p < pixels; ++p)
-                if (splits[p]) depth[p] = std::uint8_t(d + 1), offset[p] = next_offset[p];
-        }
+            },
+            tbb::simple_partitioner());
+        if (keep)
+            for (std::size_t i = 0; i < next.size(); ++i)
+                depth[next[i]] = std::uint8_t(d + 1), offset[next[i]] = next_offset[i];
+        active = std::move(next);
         preview_fine(level);
     }
     result.samples = shaded;
