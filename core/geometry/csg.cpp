@@ -1,0 +1,365 @@
+#include "core/geometry/csg.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/geometry/box.h"
+#include "core/geometry/cylinder.h"
+#include "core/geometry/sphere.h"
+#include "core/geometry/triangle.h"
+
+namespace pips::csg {
+
+namespace {
+
+/// Bounds of a leaf, padded by a relative amount so that the skip test below stays
+/// conservative for boundaries that rounding puts just outside them.
+AABB padded(AABB b) {
+    if (b.is_empty()) return b;
+    const Vec3 pad = (abs(b.lo) + abs(b.hi)) * 1e-6f + Vec3{1e-30f, 1e-30f, 1e-30f};
+    return {b.lo - pad, b.hi + pad};
+}
+
+AABB triangle_bounds(const std::vector<TriangleInput>& tris) {
+    AABB b;
+    for (const TriangleInput& t : tris) b.extend(t.v0).extend(t.v1).extend(t.v2);
+    return padded(b);
+}
+
+/// Whether the segment [ray.tmin, ray.tmax] of the line meets the box (widened slab test).
+bool segment_meets(const AABB& b, const Ray& ray) {
+    if (b.is_empty()) return false;
+    float t0 = ray.tmin, t1 = ray.tmax;
+    for (int k = 0; k < 3; ++k) {
+        const float o = ray.org[k], d = ray.dir[k];
+        if (d == 0.0f) {
+            if (o < b.lo[k] || o > b.hi[k]) return false;
+            continue;
+        }
+        float a = (b.lo[k] - o) / d, c = (b.hi[k] - o) / d;
+        if (a > c) std::swap(a, c);
+        // Each quotient is rounded once; widen by a few ulp so touching boxes are met.
+        a -= std::fabs(a) * 4e-7f;
+        c += std::fabs(c) * 4e-7f;
+        t0 = std::max(t0, a);
+        t1 = std::min(t1, c);
+    }
+    return t0 <= t1;
+}
+
+bool finite_ray(const Ray& r) {
+    const bool nonzero = r.dir.x != 0.0f || r.dir.y != 0.0f || r.dir.z != 0.0f;
+    return std::isfinite(r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin) &&
+           nonzero && !std::isnan(r.tmax);
+}
+
+bool apply(Op op, bool a, bool b) {
+    switch (op) {
+    case Op::unite:
+        return a || b;
+    case Op::subtract:
+        return a && !b;
+    default:
+        return a && b;
+    }
+}
+
+Spans analytic_spans(const Leaf& leaf, std::int32_t index, const Ray& ray) {
+    Ray o;
+    o.org = transform_point<1>(leaf.world_to_object, ray.org);
+    o.dir = transform_vector<1>(leaf.world_to_object, ray.dir);
+    o.tmin = -kInf;
+    o.tmax = kInf;
+    ShapeSpan<1> s;
+    switch (leaf.kind) {
+    case LeafKind::sphere:
+        s = intersect_sphere<1>(o, {0, 0, 0}, leaf.radius);
+        break;
+    case LeafKind::cylinder:
+        s = intersect_cylinder<1>(o, leaf.radius, leaf.height);
+        break;
+    default:
+        s = intersect_box<1>(o, leaf.half_size);
+        break;
+    }
+    Spans out;
+    // Half-open spans: a tangent touch (t0 == t1) encloses nothing.
+    if (s.hit && s.t0 < s.t1) {
+        Span span;
+        span.in = {s.t0, transform_normal<1>(leaf.world_to_object, s.n0), index, 0};
+        span.out = {s.t1, transform_normal<1>(leaf.world_to_object, s.n1), index, 0};
+        out.spans.push_back(span);
+    }
+    return out;
+}
+
+/// Every crossing of the line with the leaf's triangles, sorted by t (then by triangle).
+std::vector<Boundary> crossings(const Leaf& leaf, std::int32_t index, const Ray& ray) {
+    TriangleRay<1> tri(ray);
+    tri.tmin = -kInf;
+    tri.tmax = kInf;
+    std::vector<Boundary> out;
+    for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
+        const TriangleInput& t = leaf.triangles[i];
+        const TriangleHit<1> h = intersect_triangle<1>(tri, true, t.v0, t.v1, t.v2);
+        if (!h.hit || !std::isfinite(h.t)) continue;
+        out.push_back({h.t, cross(t.v1 - t.v0, t.v2 - t.v0), index, std::int32_t(i)});
+    }
+    std::sort(out.begin(), out.end(), [](const Boundary& a, const Boundary& b) {
+        return a.t < b.t || (a.t == b.t && a.prim < b.prim);
+    });
+    return out;
+}
+
+void merge_points(const std::vector<Boundary>& a, const std::vector<Boundary>& b,
+                  std::vector<Boundary>& out) {
+    out.resize(a.size() + b.size());
+    std::merge(a.begin(), a.end(), b.begin(), b.end(), out.begin(),
+               [](const Boundary& x, const Boundary& y) { return x.t < y.t; });
+}
+
+} // namespace
+
+std::int32_t Tree::add_leaf(Leaf leaf) {
+    leaves_.push_back(std::move(leaf));
+    Node n;
+    n.op = Op::leaf;
+    n.a = std::int32_t(leaves_.size()) - 1;
+    n.bounds = leaves_.back().bounds;
+    nodes_.push_back(n);
+    return std::int32_t(nodes_.size()) - 1;
+}
+
+std::int32_t Tree::sphere(const SphereInput& s) {
+    Leaf l;
+    l.kind = LeafKind::sphere;
+    l.world_to_object = s.object_to_world.inverse();
+    l.radius = s.radius;
+    const Vec3 r{s.radius, s.radius, s.radius};
+    l.bounds = padded(transform_bounds(s.object_to_world, {-r, r}));
+    return add_leaf(std::move(l));
+}
+
+std::int32_t Tree::cylinder(const CylinderInput& c) {
+    Leaf l;
+    l.kind = LeafKind::cylinder;
+    l.world_to_object = c.object_to_world.inverse();
+    l.radius = c.radius;
+    l.height = c.height;
+    const Vec3 h{c.radius, 0.5f * c.height, c.radius};
+    l.bounds = padded(transform_bounds(c.object_to_world, {-h, h}));
+    return add_leaf(std::move(l));
+}
+
+std::int32_t Tree::box(const BoxInput& b) {
+    Leaf l;
+    l.kind = LeafKind::box;
+    l.world_to_object = b.object_to_world.inverse();
+    l.half_size = b.size * 0.5f;
+    l.bounds = padded(transform_bounds(b.object_to_world, {-l.half_size, l.half_size}));
+    return add_leaf(std::move(l));
+}
+
+std::int32_t Tree::mesh(std::vector<TriangleInput> closed_outward) {
+    Leaf l;
+    l.kind = LeafKind::mesh;
+    l.bounds = triangle_bounds(closed_outward);
+    l.triangles = std::move(closed_outward);
+    return add_leaf(std::move(l));
+}
+
+std::int32_t Tree::surface(std::vector<TriangleInput> triangles) {
+    Leaf l;
+    l.kind = LeafKind::surface;
+    l.bounds = triangle_bounds(triangles);
+    l.triangles = std::move(triangles);
+    return add_leaf(std::move(l));
+}
+
+std::int32_t Tree::add_op(Op op, std::int32_t a, std::int32_t b) {
+    Node n;
+    n.op = op;
+    n.a = a;
+    n.b = b;
+    const AABB& ba = nodes_[std::size_t(a)].bounds;
+    const AABB& bb = nodes_[std::size_t(b)].bounds;
+    switch (op) {
+    case Op::unite:
+        n.bounds = ba;
+        n.bounds.extend(bb);
+        break;
+    case Op::subtract:
+        n.bounds = ba;
+        break;
+    default:
+        n.bounds = ba.intersect(bb);
+        break;
+    }
+    nodes_.push_back(n);
+    return std::int32_t(nodes_.size()) - 1;
+}
+
+std::int32_t Tree::unite(std::int32_t a, std::int32_t b) {
+    return add_op(Op::unite, a, b);
+}
+std::int32_t Tree::subtract(std::int32_t a, std::int32_t b) {
+    return add_op(Op::subtract, a, b);
+}
+std::int32_t Tree::intersect(std::int32_t a, std::int32_t b) {
+    return add_op(Op::intersect, a, b);
+}
+
+Spans leaf_spans(const Leaf& leaf, std::int32_t index, const Ray& ray) {
+    if (leaf.kind != LeafKind::mesh && leaf.kind != LeafKind::surface)
+        return analytic_spans(leaf, index, ray);
+    Spans out;
+    std::vector<Boundary> c = crossings(leaf, index, ray);
+    if (leaf.kind == LeafKind::surface) {
+        out.points = std::move(c);
+        return out;
+    }
+    // A closed outward mesh: a crossing against its normal enters, along it leaves. Entries while
+    // inside and exits while outside are the second hit of a ray through a shared edge or
+    // vertex, and are skipped; crossings in the triangle's plane (dot 0) decide nothing.
+    bool in = false;
+    Span span;
+    for (const Boundary& x : c) {
+        const float side = dot(x.n, ray.dir);
+        if (side < 0.0f && !in) {
+            span.in = x;
+            in = true;
+        } else if (side > 0.0f && in) {
+            span.out = x;
+            in = false;
+            if (span.in.t < span.out.t) out.spans.push_back(span);
+        }
+    }
+    return out;
+}
+
+bool inside(const std::vector<Span>& spans, float t) {
+    // Spans are sorted: the first whose exit lies beyond t is the only candidate.
+    const auto it = std::upper_bound(spans.begin(), spans.end(), t,
+                                     [](float v, const Span& s) { return v < s.out.t; });
+    return it != spans.end() && it->in.t <= t;
+}
+
+Spans combine(Op op, const Spans& a, const Spans& b) {
+    Spans out;
+    const std::size_t na = 2 * a.spans.size(), nb = 2 * b.spans.size();
+    auto event = [](const Spans& s, std::size_t e) -> const Boundary& {
+        return (e & 1) ? s.spans[e / 2].out : s.spans[e / 2].in;
+    };
+    std::size_t ea = 0, eb = 0;
+    bool in_a = false, in_b = false, in = false;
+    Span current;
+    while (ea < na || eb < nb) {
+        const float ta = ea < na ? event(a, ea).t : kInf;
+        const float tb = eb < nb ? event(b, eb).t : kInf;
+        const float t = std::min(ta, tb);
+        // Every event at t is applied before the state is read: the half-open rule.
+        const bool at_a = ea < na && ta == t, at_b = eb < nb && tb == t;
+        const Boundary* ba = at_a ? &event(a, ea) : nullptr;
+        const Boundary* bb = at_b ? &event(b, eb) : nullptr;
+        if (at_a) in_a = !in_a, ++ea;
+        if (at_b) in_b = !in_b, ++eb;
+        const bool now = apply(op, in_a, in_b);
+        if (now == in) continue;
+        // On a coincident face the left operand's surface is reported.
+        Boundary x = ba ? *ba : *bb;
+        if (!ba && op == Op::subtract) x.n = -x.n;
+        if (now) {
+            current.in = x;
+        } else {
+            current.out = x;
+            out.spans.push_back(current);
+        }
+        in = now;
+    }
+    // Surface hits.
+    std::vector<Boundary> pa, pb;
+    const bool keep_inside = op == Op::intersect;
+    for (const Boundary& p : a.points)
+        if (inside(b.spans, p.t) == keep_inside) pa.push_back(p);
+    if (op != Op::subtract)
+        for (const Boundary& p : b.points)
+            if (inside(a.spans, p.t) == keep_inside) pb.push_back(p);
+    merge_points(pa, pb, out.points);
+    return out;
+}
+
+Spans evaluate(const Tree& tree, std::int32_t node, const Ray& ray) {
+    const Node& n = tree.nodes()[std::size_t(node)];
+    if (!segment_meets(n.bounds, ray)) return {};
+    if (n.op == Op::leaf) return leaf_spans(tree.leaves()[std::size_t(n.a)], n.a, ray);
+    Spans a = evaluate(tree, n.a, ray);
+    const bool a_empty = a.spans.empty() && a.points.empty();
+    if (a_empty && n.op != Op::unite) return {};
+    Spans b = evaluate(tree, n.b, ray);
+    if (b.spans.empty() && b.points.empty() && n.op != Op::intersect) return a;
+    return combine(n.op, a, b);
+}
+
+CsgHit first_boundary(const Spans& s, float tmin, float tmax) {
+    CsgHit h;
+    h.at.t = kInf;
+    auto consider = [&](const Boundary& b) {
+        if (b.t > tmin && b.t <= tmax && b.t < h.at.t) {
+            h.at = b;
+            h.hit = true;
+        }
+    };
+    for (const Span& span : s.spans) {
+        if (span.in.t > tmax) break;
+        consider(span.in);
+        consider(span.out);
+    }
+    // Surface hits lose ties to span boundaries, and among themselves the lowest (leaf, prim)
+    // wins (the packet evaluator keeps them unsorted and applies the same rule).
+    bool point = false;
+    for (const Boundary& p : s.points) {
+        if (!(p.t > tmin && p.t <= tmax)) continue;
+        const bool better =
+            p.t < h.at.t || (point && p.t == h.at.t &&
+                             (p.leaf < h.at.leaf || (p.leaf == h.at.leaf && p.prim < h.at.prim)));
+        if (better) h.at = p, h.hit = true, point = true;
+    }
+    return h;
+}
+
+CsgHit intersect1(const Tree& tree, const Ray& ray) {
+    if (tree.nodes().empty() || !finite_ray(ray)) return {};
+    CsgHit h = first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax);
+    if (h.hit) h.at.n = normalize(h.at.n);
+    return h;
+}
+
+bool occluded1(const Tree& tree, const Ray& ray) {
+    if (tree.nodes().empty() || !finite_ray(ray)) return false;
+    return first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax).hit;
+}
+
+bool contains(const Tree& tree, std::int32_t node, const Vec3& p) {
+    const Node& n = tree.nodes()[std::size_t(node)];
+    if (n.op != Op::leaf) return apply(n.op, contains(tree, n.a, p), contains(tree, n.b, p));
+    const Leaf& l = tree.leaves()[std::size_t(n.a)];
+    const Vec3 q = l.world_to_object.point(p);
+    switch (l.kind) {
+    case LeafKind::sphere:
+        return dot(q, q) <= l.radius * l.radius;
+    case LeafKind::cylinder:
+        return q.x * q.x + q.z * q.z <= l.radius * l.radius && std::fabs(q.y) <= 0.5f * l.height;
+    case LeafKind::box:
+        return std::fabs(q.x) <= l.half_size.x && std::fabs(q.y) <= l.half_size.y &&
+               std::fabs(q.z) <= l.half_size.z;
+    case LeafKind::mesh: {
+        // Parity along a fixed skew direction.
+        const Ray r{p, {0.5773f, 0.5774f, 0.5775f}, 0.0f, kInf};
+        return inside(leaf_spans(l, n.a, r).spans, 0.0f);
+    }
+    default:
+        return false;
+    }
+}
+
+} // namespace pips::csg
