@@ -1,0 +1,231 @@
+// core/geometry/csg_packet.h: packets against the scalar evaluator lane by lane, with active
+// masks, non-finite lanes and lists that overflow their capacity.
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/geometry/csg_packet.h"
+#include "tests/support/widths.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+using namespace pips::csg;
+using pips::test::PacketWidths;
+
+namespace {
+
+std::vector<TriangleInput> box_mesh(const Vec3& lo, const Vec3& hi) {
+    std::vector<TriangleInput> t;
+    auto corner = [&](int i) {
+        return Vec3{(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
+    };
+    const int faces[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                             {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& f : faces) {
+        t.push_back({corner(f[0]), corner(f[1]), corner(f[2])});
+        t.push_back({corner(f[0]), corner(f[2]), corner(f[3])});
+    }
+    return t;
+}
+
+/// Random trees over every leaf kind: analytic solids, closed box meshes and open quads.
+Tree random_tree(std::mt19937& rng, int leaves) {
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), size(0.3f, 1.0f), angle(0.0f, 6.3f);
+    std::uniform_int_distribution<int> kind(0, 4), op(0, 2);
+    Tree tree;
+    auto make_leaf = [&]() -> std::int32_t {
+        const Vec3 c{u(rng), u(rng), u(rng)};
+        const Affine place =
+            Affine::translate(c) * Affine::rotate({u(rng), u(rng), u(rng) + 2.0f}, angle(rng));
+        const float s = size(rng);
+        switch (kind(rng)) {
+        case 0:
+            return tree.sphere({place, s});
+        case 1:
+            return tree.cylinder({place, s, 2.0f * size(rng)});
+        case 2:
+            return tree.box({place, {2 * s, 2 * size(rng), 2 * size(rng)}});
+        case 3:
+            return tree.mesh(box_mesh(c - Vec3{s, s, s}, c + Vec3{s, s, s}));
+        default: {
+            const Vec3 a = c + Vec3{-s, -s, 0}, b = c + Vec3{s, -s, 0}, d = c + Vec3{s, s, 0},
+                       e = c + Vec3{-s, s, 0};
+            return tree.surface({{a, b, d}, {a, d, e}});
+        }
+        }
+    };
+    std::vector<std::int32_t> pool;
+    for (int i = 0; i < leaves; ++i) pool.push_back(make_leaf());
+    while (pool.size() > 1) {
+        const std::size_t i = std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng);
+        const std::int32_t a = pool[i];
+        pool.erase(pool.begin() + std::ptrdiff_t(i));
+        const std::size_t j = std::uniform_int_distribution<std::size_t>(0, pool.size() - 1)(rng);
+        const std::int32_t b = pool[j];
+        const int o = op(rng);
+        pool[j] = o == 0 ? tree.unite(a, b) : o == 1 ? tree.subtract(a, b) : tree.intersect(a, b);
+    }
+    return tree;
+}
+
+template <int K>
+RayK<K> pack(const Ray (&r)[16]) {
+    alignas(64) float c[8][16];
+    for (int l = 0; l < 16; ++l) {
+        c[0][l] = r[l].org.x, c[1][l] = r[l].org.y, c[2][l] = r[l].org.z;
+        c[3][l] = r[l].dir.x, c[4][l] = r[l].dir.y, c[5][l] = r[l].dir.z;
+        c[6][l] = r[l].tmin, c[7][l] = r[l].tmax;
+    }
+    return {{load<K>(c[0]), load<K>(c[1]), load<K>(c[2])},
+            {load<K>(c[3]), load<K>(c[4]), load<K>(c[5])},
+            load<K>(c[6]),
+            load<K>(c[7])};
+}
+
+/// Checks every lane of the packet against intersect1 / occluded1; returns the fallback lanes.
+template <int K, int C>
+int check_packet(const Tree& tree, const Ray (&rays)[16], std::uint32_t active_bits) {
+    const RayK<K> p = pack<K>(rays);
+    const vbool<K> active = lane_mask<K>(active_bits);
+    const CsgHitK<K> h = intersect<K, C>(tree, p, active);
+    const vbool<K> occ = occluded<K, C>(tree, p, active);
+    int fallback = 0;
+    for (int l = 0; l < K; ++l) {
+        const bool on = (active_bits >> l) & 1;
+        const CsgHit s = on ? intersect1(tree, rays[l]) : CsgHit{};
+        INFO("lane " << l);
+        REQUIRE(lane(h.hit, l) == s.hit);
+        REQUIRE(lane(occ, l) == (on && occluded1(tree, rays[l])));
+        fallback += lane(h.scalar_fallback, l);
+        if (!on) REQUIRE_FALSE(lane(h.scalar_fallback, l));
+        if (!s.hit) continue;
+        REQUIRE(lane(h.t, l) == s.at.t);
+        REQUIRE(lane(h.leaf, l) == s.at.leaf);
+        REQUIRE(lane(h.prim, l) == s.at.prim);
+        const Vec3 n = lane(h.n, l);
+        REQUIRE(n.x == s.at.n.x);
+        REQUIRE(n.y == s.at.n.y);
+        REQUIRE(n.z == s.at.n.z);
+    }
+    return fallback;
+}
+
+} // namespace
+
+TEMPLATE_LIST_TEST_CASE("csg packets equal the scalar evaluator lane by lane", "[geometry][csg]",
+                        PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(11 + K);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), n(-1.0f, 1.0f), far(-4.0f, 4.0f);
+    int hits = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Tree tree = random_tree(rng, 1 + trial % 8);
+        for (int k = 0; k < 8; ++k) {
+            Ray rays[16];
+            // Coherent (shared origin, as camera rays) or incoherent, from outside or inside.
+            const Vec3 o{far(rng), far(rng), far(rng)};
+            for (Ray& r : rays) {
+                const Vec3 target{u(rng), u(rng), u(rng)};
+                const Vec3 org = (k % 2) ? o : Vec3{u(rng), u(rng), u(rng)};
+                Vec3 d = (k % 2) ? target - org : Vec3{n(rng), n(rng), n(rng)};
+                if (length(d) < 1e-3f) d = {0, 0, 1};
+                r = {org, d, 0.0f, k % 3 == 0 ? 2.0f : kInf};
+            }
+            const std::uint32_t bits =
+                k == 0 ? (1u << K) - 1 : std::uint32_t(rng()) & ((1u << K) - 1);
+            check_packet<K, kSpanCapacity>(tree, rays, bits);
+            for (int l = 0; l < K; ++l) hits += intersect1(tree, rays[l]).hit;
+        }
+    }
+    CHECK(hits > 1000);
+}
+
+TEST_CASE("csg packet of one lane equals the scalar evaluator", "[geometry][csg]") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), n(-1.0f, 1.0f);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const Tree tree = random_tree(rng, 1 + trial % 6);
+        Ray rays[16];
+        for (Ray& r : rays)
+            r = {{u(rng), u(rng), u(rng)}, {n(rng), n(rng), n(rng) + 0.01f}, 0, kInf};
+        check_packet<1, kSpanCapacity>(tree, rays, 1);
+    }
+}
+
+TEMPLATE_LIST_TEST_CASE("csg packets: overflowing lanes fall back to the scalar path",
+                        "[geometry][csg]", PacketWidths) {
+    constexpr int K = TestType::value;
+    // Nested shells: 30 spans along a ray through the centre, fewer off centre.
+    Tree tree;
+    std::int32_t node = tree.sphere({Affine::identity(), 30.0f});
+    for (int r = 29; r >= 1; --r) {
+        const std::int32_t s = tree.sphere({Affine::identity(), float(r)});
+        node = (r % 2 == 1) ? tree.subtract(node, s) : tree.unite(node, s);
+    }
+    Ray rays[16];
+    for (int l = 0; l < 16; ++l) {
+        // Lane l passes at distance 29.5 * l / K from the centre: near the rim few shells.
+        const float y = 29.5f * float(l) / float(K);
+        rays[l] = {{-100, y, 0.25f}, {1, 0, 0}, 0, kInf};
+    }
+    const std::uint32_t all = (1u << K) - 1;
+    // With 8 spans per lane the central lanes overflow, the outer ones do not.
+    const int f8 = check_packet<K, 8>(tree, rays, all);
+    CHECK(f8 > 0);
+    CHECK(f8 < K);
+    // With 2, every lane crossing more than two shells does; an active mask leaves others alone.
+    const int f2 = check_packet<K, 2>(tree, rays, all);
+    CHECK(f2 >= f8);
+    CHECK(check_packet<K, 2>(tree, rays, 0x5u) == 2);
+    // From inside, with a finite interval: t values past the first are needed too.
+    for (Ray& r : rays) r.org.x = 0.0f, r.tmin = 3.0f, r.tmax = 20.0f;
+    check_packet<K, 2>(tree, rays, all);
+    check_packet<K, 8>(tree, rays, all);
+    // A surface leaf crossing more triangles than the capacity: the points overflow.
+    std::vector<TriangleInput> strips;
+    for (int i = 0; i < 12; ++i) {
+        const float x = float(i) * 0.1f;
+        strips.push_back({{x, -1, -1}, {x, 1, -1}, {x, 0, 2}});
+    }
+    Tree fence;
+    const std::int32_t f = fence.surface(strips);
+    const std::int32_t big = fence.box({Affine::identity(), {4, 4, 4}});
+    fence.intersect(f, big);
+    for (int l = 0; l < 16; ++l) rays[l] = {{-5, 0.01f * float(l), 0}, {1, 0, 0}, 0, kInf};
+    CHECK(check_packet<K, 8>(fence, rays, all) == K);
+    CHECK(check_packet<K, 16>(fence, rays, all) == 0);
+}
+
+TEMPLATE_LIST_TEST_CASE("csg packets: non-finite lanes and the card corner", "[geometry][csg]",
+                        PacketWidths) {
+    constexpr int K = TestType::value;
+    Tree card;
+    const std::int32_t quad =
+        card.surface({{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}});
+    const std::int32_t ball = card.sphere({Affine::translate({0.5f, 0.5f, 0}), 0.3f});
+    card.intersect(quad, ball);
+    const float nan = std::nanf("");
+    Ray rays[16];
+    for (int l = 0; l < 16; ++l) {
+        const float x = 0.05f + 0.9f * float(l) / 15.0f;
+        rays[l] = {{x, 0.5f, 1.0f}, {0, 0, -1}, 0.0f, kInf};
+    }
+    rays[1].org.x = nan;
+    rays[2].dir = {0, 0, 0};
+    rays[3].tmax = nan;
+    rays[4].dir.y = kInf;
+    const std::uint32_t all = (1u << K) - 1;
+    CHECK(check_packet<K, kSpanCapacity>(card, rays, all) == 0);
+    const CsgHitK<K> h = intersect<K>(card, pack<K>(rays), lane_mask<K>(all));
+    for (int l = 1; l <= 4; ++l) CHECK_FALSE(lane(h.hit, l));
+    int inside = 0;
+    for (int l = 5; l < K; ++l) {
+        const float dx = rays[l].org.x - 0.5f;
+        if (std::fabs(std::fabs(dx) - 0.3f) < 1e-3f) continue;
+        CHECK(lane(h.hit, l) == (std::fabs(dx) < 0.3f));
+        inside += lane(h.hit, l);
+    }
+    CHECK(inside > 0);
+}
