@@ -41,7 +41,8 @@ struct RenderOptions {
     int spp_max = 64;
     std::vector<float> contrast = {0.4f, 0.3f, 0.6f};
     std::uint64_t seed = 0;
-    int depth = 4;
+    int depth = 8;
+    float cutoff = 1.0f / 256.0f;
     int threads = 0;
     std::vector<std::string> aovs;
     std::string preview;
@@ -98,7 +99,8 @@ std::string json_number(double v) {
 
 void write_stats_json(const std::string& path, const std::string& scene, const RenderOptions& o,
                       const RenderReport& r, int threads) {
-    const std::uint64_t total = r.camera_rays + r.shadow_rays + r.reflection_rays;
+    const std::uint64_t total =
+        r.camera_rays + r.shadow_rays + r.reflection_rays + r.refraction_rays;
     std::string j = "{\n";
     j += "  \"scene\": \"" + scene + "\",\n";
     j += "  \"width\": " + std::to_string(o.width) + ",\n";
@@ -108,7 +110,8 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
     j += "  \"rays\": {\"camera\": " + std::to_string(r.camera_rays) +
          ", \"shadow\": " + std::to_string(r.shadow_rays) +
          ", \"reflection\": " + std::to_string(r.reflection_rays) +
-         ", \"refraction\": 0, \"total\": " + std::to_string(total) + "},\n";
+         ", \"refraction\": " + std::to_string(r.refraction_rays) +
+         ", \"total\": " + std::to_string(total) + "},\n";
     j += "  \"samples_per_pixel\": {\"mean\": " + json_number(r.mean_spp) +
          ", \"max\": " + std::to_string(r.max_spp) + ", \"histogram\": {";
     for (std::size_t k = 0; k < r.spp_histogram.size(); ++k)
@@ -139,6 +142,7 @@ int run_render(RenderOptions o) {
     settings.sampling.contrast = {o.contrast[0], o.contrast[1], o.contrast[2]};
     settings.sampling.seed = o.seed;
     settings.max_depth = o.depth;
+    settings.cutoff = o.cutoff;
     settings.aovs = o.aovs;
     try {
         check_adaptive_settings(settings.sampling);
@@ -222,16 +226,18 @@ int run_render(RenderOptions o) {
             if (report.spp_histogram[k])
                 histogram += " <=" + std::to_string(1u << (2 * k)) + ":" +
                              std::to_string(report.spp_histogram[k]);
-        const double rays =
-            double(report.camera_rays + report.shadow_rays + report.reflection_rays);
+        const double rays = double(report.camera_rays + report.shadow_rays +
+                                   report.reflection_rays + report.refraction_rays);
         std::fprintf(
             stderr,
             "pips render: %s %dx%d, %d-%d spp (mean %.2f, max %u), %d thread%s: %.3f s, "
-            "%.2f Mrays/s (camera %llu, shadow %llu, reflection %llu); pixels by samples%s\n",
+            "%.2f Mrays/s (camera %llu, shadow %llu, reflection %llu, refraction %llu); pixels by "
+            "samples%s\n",
             name.c_str(), o.width, o.height, o.spp_min, o.spp_max, report.mean_spp, report.max_spp,
             threads, threads == 1 ? "" : "s", report.seconds, rays / report.seconds * 1e-6,
             (unsigned long long)report.camera_rays, (unsigned long long)report.shadow_rays,
-            (unsigned long long)report.reflection_rays, histogram.c_str());
+            (unsigned long long)report.reflection_rays, (unsigned long long)report.refraction_rays,
+            histogram.c_str());
     }
     return 0;
 }
@@ -285,7 +291,11 @@ Run add_render(CLI::App& app) {
     cmd->add_option("--reference", o->reference,
                     "Print the RMSE and PSNR of the result against this image (same size)")
         ->check(CLI::ExistingFile);
-    cmd->add_option("--depth", o->depth, "Maximum mirror bounces")
+    cmd->add_option("--cutoff", o->cutoff,
+                    "No secondary ray whose weight is below this in every channel")
+        ->check(CLI::Range(0.0f, 1.0f))
+        ->capture_default_str();
+    cmd->add_option("--depth", o->depth, "Maximum bounces (mirror or refraction)")
         ->check(CLI::Range(0, 64))
         ->capture_default_str();
     cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")

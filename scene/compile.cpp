@@ -34,10 +34,10 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         pips::Material out;
         out.ambient = m.ambient, out.diffuse = m.diffuse, out.specular = m.specular;
         out.emissive = m.emissive, out.shininess = m.shininess;
+        out.transparency = m.transparency, out.ior = m.index_of_refraction;
+        out.reflectivity = m.reflectivity;
         w.materials.push_back(out);
-        if (m.transparency > 0.0f)
-            once("transparency", {},
-                 "transparency is not rendered yet (material of '" + m.name + "' drawn opaque)");
+
         for (const TextureMap& map : m.maps)
             if (!map.path.empty())
                 once("texture", {},

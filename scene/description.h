@@ -72,7 +72,7 @@ struct Material {
     Vec3 emissive{0, 0, 0};
     float shininess = 0.2f;           ///< Inventor's 0..1
     float transparency = 0.0f;        ///< 0 opaque .. 1 clear
-    float index_of_refraction = 1.0f; ///< name flag iorN (Inventor has no field for it)
+    float index_of_refraction = 1.5f; ///< name flag iorN (Inventor has no field for it)
     /// Weight of the mirror ray: the specular colour, as in the seed tracer, unless the name
     /// flag reflN sets a grey value.
     Vec3 reflectivity{0, 0, 0};

@@ -38,7 +38,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
     }
     const auto start = std::chrono::steady_clock::now();
     const int w = settings.sampling.width, h = settings.sampling.height;
-    std::atomic<std::uint64_t> shadow{0}, reflection{0};
+    std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
     // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
     // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
     const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, Vec3* out) {
@@ -47,9 +47,10 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         for (std::size_t i = 0; i < n; ++i)
             camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
         WaveCounters counters;
-        shade_waves(world, camera, settings.max_depth, out, counters);
+        shade_waves(world, camera, {settings.max_depth, settings.cutoff}, out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
+        refraction += counters.refraction;
     };
     AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level, progress);
     Image image = std::move(result.image);
@@ -101,6 +102,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         report->camera_rays = result.samples;
         report->shadow_rays = shadow;
         report->reflection_rays = reflection;
+        report->refraction_rays = refraction;
         report->samples = result.samples;
         report->levels = result.levels;
         std::uint64_t total = 0;

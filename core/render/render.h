@@ -1,7 +1,7 @@
 #pragma once
 // The renderer: the adaptive sampler's batches of sample positions become streams of camera
 // rays traced in packets of W through the BVH, shaded in waves (Whitted: point lights, hard
-// shadows, mirrors) whose shadow and mirror rays are traced as packet streams too.
+// shadows, mirrors, refraction) whose shadow and secondary rays are traced as packet streams.
 
 #include <cstdint>
 #include <string>
@@ -14,8 +14,9 @@
 namespace pips {
 
 struct RenderSettings {
-    AdaptiveSettings sampling; ///< image size, samples per pixel, thresholds, seed
-    int max_depth = 4;         ///< mirror bounces
+    AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
+    int max_depth = 8;            ///< bounces (mirror or refraction) after the camera ray
+    float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this everywhere
     /// Extra channels: "spp" (samples per pixel), and from each pixel's centre ray "depth",
     /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
     /// primitive tests).
@@ -28,6 +29,7 @@ struct RenderReport {
     std::uint64_t camera_rays = 0;
     std::uint64_t shadow_rays = 0;
     std::uint64_t reflection_rays = 0;
+    std::uint64_t refraction_rays = 0;
     std::uint64_t samples = 0;
     double mean_spp = 0.0;
     std::uint32_t max_spp = 0;

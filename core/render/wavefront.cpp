@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/math/offset.h"
+#include "core/render/optics.h"
 
 namespace pips {
 
@@ -32,8 +33,9 @@ struct Scratch {
 
 } // namespace
 
-void shade_waves(const World& world, const RayStream& camera, int max_depth, Vec3* out,
-                 WaveCounters& counters) {
+void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
+                 Vec3* out, WaveCounters& counters) {
+    const int max_depth = settings.max_depth;
     thread_local Scratch scratch;
     const std::size_t n = camera.size(), lights = world.lights.size();
     std::fill(out, out + n, Vec3{0, 0, 0});
@@ -62,10 +64,15 @@ void shade_waves(const World& world, const RayStream& camera, int max_depth, Vec
             const Ray ray = wave.rays.ray(i);
             const Material& m = world.materials[std::size_t(world.material_of(hit))];
             // The geometric normal, turned toward the viewer: both faces of a surface are lit.
-            const Vec3 nrm = dot(hit.ng, ray.dir) > 0.0f ? -hit.ng : hit.ng;
-            const Vec3 origin = offset_ray_origin<1>(ray.at(hit.t), nrm);
+            const bool leaving = dot(hit.ng, ray.dir) > 0.0f; // from inside a solid, outward
+            const Vec3 nrm = leaving ? -hit.ng : hit.ng;
+            const Vec3 point = ray.at(hit.t);
+            const Vec3 origin = offset_ray_origin<1>(point, nrm);
             const Vec3 view = normalize(-ray.dir);
-            colour += w * (m.emissive + m.ambient * world.ambient_light);
+            const float opaque = 1.0f - m.transparency;
+            colour += w * m.emissive;
+            const Vec3 wl = w * opaque; // the weight of the local terms
+            colour += wl * (m.ambient * world.ambient_light);
             const float exponent = std::max(1.0f, 128.0f * m.shininess);
             const bool specular = max_component(m.specular) > 0.0f;
             for (std::size_t j = 0; j < lights; ++j) {
@@ -77,11 +84,29 @@ void shade_waves(const World& world, const RayStream& camera, int max_depth, Vec
                 const float n_dot_h = dot(nrm, normalize(l + view));
                 if (specular && n_dot_h > 0.0f)
                     seen += m.specular * light.intensity * std::pow(n_dot_h, exponent);
-                scratch.shadow[j].push(Ray{origin, to_light, 0.0f, 1.0f}, wave.owner[i], w * seen);
+                if (opaque > 0.0f)
+                    scratch.shadow[j].push(Ray{origin, to_light, 0.0f, 1.0f}, wave.owner[i],
+                                           wl * seen);
             }
-            if (depth < max_depth && max_component(m.specular) > 1.0f / 256.0f)
-                next.push(Ray{origin, ray.dir - nrm * (2.0f * dot(ray.dir, nrm)), 0.0f, kInf},
-                          wave.owner[i], w * m.specular);
+            if (depth >= max_depth) continue;
+            Vec3 mirror = w * m.mirror_weight();
+            if (m.transparency > 0.0f) {
+                // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.
+                const float eta = leaving ? m.ior : 1.0f / m.ior;
+                const Vec3 wt = w * m.transparency;
+                Vec3 t;
+                if (!refract(normalize(ray.dir), nrm, eta, t)) {
+                    mirror += wt; // total internal reflection
+                } else if (max_component(wt) > settings.cutoff) {
+                    next.push(Ray{offset_ray_origin<1>(point, -nrm), t, 0.0f, kInf}, wave.owner[i],
+                              wt);
+                    ++counters.refraction;
+                }
+            }
+            if (max_component(mirror) > settings.cutoff) {
+                next.push(Ray{origin, reflect(ray.dir, nrm), 0.0f, kInf}, wave.owner[i], mirror);
+                ++counters.reflection;
+            }
         }
         for (Wave& s : scratch.shadow) {
             world.geometry.occluded(s.rays, scratch.blocked);
@@ -89,7 +114,6 @@ void shade_waves(const World& world, const RayStream& camera, int max_depth, Vec
                 if (!scratch.blocked[i]) out[s.owner[i]] += s.weight[i];
             counters.shadow += s.rays.size();
         }
-        counters.reflection += next.rays.size();
         std::swap(scratch.current, scratch.next);
     }
 }

@@ -158,7 +158,7 @@ TEST_CASE("render's adaptive sampler from the command line", "[cli][render]") {
 TEST_CASE("render takes an .iv scene file", "[cli][render]") {
     {
         std::ofstream(tmp("room.iv")) << "#Inventor V2.1 ascii\n"
-                                         "PointLight { location 0 4 4 }\n"
+                                         "SpotLight { location 0 4 4 }\n"
                                          "Sphere {}\n"
                                          "Material { transparency 0.5 }\n"
                                          "Cube { width 0.5 }\n";
@@ -168,9 +168,9 @@ TEST_CASE("render takes an .iv scene file", "[cli][render]") {
     REQUIRE(r.code == 0);
     CHECK(r.out == "out/room.png\nout/room.exr\n");
     CHECK(fs::file_size(tmp("out/room.png")) > 100);
-    // One warning (transparency not rendered yet), in the compiler form, and the summary.
-    CHECK(r.err.find("room.iv") != std::string::npos);
-    CHECK(r.err.find("warning: transparency") != std::string::npos);
+    // One warning (spot lights are point lights yet), in the compiler form, and the summary.
+    CHECK(r.err.find("room.iv:2:") != std::string::npos);
+    CHECK(r.err.find("warning: spot") != std::string::npos);
     CHECK(r.err.find("Mrays/s") != std::string::npos);
     // A malformed file: its one error with line and column, exit 1, nothing written.
     { std::ofstream(tmp("broken.iv")) << "#Inventor V2.1 ascii\nSphere { radius }\n"; }

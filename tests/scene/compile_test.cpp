@@ -68,10 +68,11 @@ TEST_CASE("what cannot be rendered yet is said once and approximated", "[scene][
                                                     "DirectionalLight { direction 1 -1 0 }\n"
                                                     "Material { transparency 0.5 }\nSphere {}\n"),
                                          [&](const scene::Warning& x) { warnings.push_back(x); });
-    REQUIRE(warnings.size() == 2); // one for directional lights, one for transparency
-    CHECK(warnings[0].message.find("transparency") != std::string::npos);
-    CHECK(warnings[1].message.find("directional") != std::string::npos);
-    CHECK(warnings[1].pos.line == 2); // the first one's place (after the header line)
+    REQUIRE(warnings.size() == 1); // one for both directional lights
+    CHECK(warnings[0].message.find("directional") != std::string::npos);
+    CHECK(warnings[0].pos.line == 2);           // the first one's place (after the header line)
+    CHECK(w.materials[0].transparency == 0.5f); // rendered: refraction
+    CHECK(w.materials[0].ior == 1.5f);
     REQUIRE(w.lights.size() == 2);
     CHECK(w.lights[0].position.y > 100.0f); // far up, against the light's direction
     // No camera: Inventor's viewAll, looking down -z at the whole scene.

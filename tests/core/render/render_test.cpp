@@ -89,7 +89,8 @@ TEST_CASE("wave shading agrees with shading one ray at a time", "[render][wavefr
             camera.push(camera_rays<1>(world.camera, w, h, float(x) + 0.37f, float(y) + 0.61f));
     std::vector<Vec3> waves(camera.size());
     WaveCounters wc;
-    shade_waves(world, camera, 4, waves.data(), wc);
+    // Cut-off 0: the recursion spawns a mirror ray wherever the specular colour is non-zero.
+    shade_waves(world, camera, {4, 0.0f}, waves.data(), wc);
     WhittedCounters rc;
     double worst = 0;
     for (std::size_t i = 0; i < camera.size(); ++i) {

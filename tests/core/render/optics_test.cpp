@@ -1,0 +1,109 @@
+// core/render/optics.h and refraction in the wave shader: Snell's law, total internal
+// reflection, a slab, and a clear sphere that is invisible.
+
+#include <cmath>
+
+#include "core/render/camera.h"
+#include "core/render/optics.h"
+#include "core/render/wavefront.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+
+namespace {
+
+Vec3 at_angle(float theta) { // unit direction going down (-y) at theta from the normal +y
+    return {std::sin(theta), -std::cos(theta), 0.0f};
+}
+
+} // namespace
+
+TEST_CASE("refraction obeys Snell's law and reflects totally beyond the critical angle",
+          "[render][optics]") {
+    const Vec3 up{0, 1, 0};
+    for (float deg = 0.0f; deg < 89.0f; deg += 7.5f) {
+        const float theta = deg * 3.14159265f / 180.0f;
+        Vec3 t;
+        REQUIRE(refract(at_angle(theta), up, 1.0f / 1.5f, t)); // into glass
+        CHECK(length(t) == Approx(1.0f).epsilon(1e-6));
+        CHECK(t.y < 0.0f);                                                    // goes on through
+        CHECK(std::fabs(t.x) == Approx(std::sin(theta) / 1.5f).margin(1e-6)); // sin t = sin i / n
+        CHECK(t.z == 0.0f);
+        // Out of glass again at the refracted angle: back to the original direction.
+        Vec3 back;
+        REQUIRE(refract(t, up, 1.5f, back));
+        CHECK(back.x == Approx(std::sin(theta)).margin(1e-5));
+        CHECK(back.y == Approx(-std::cos(theta)).margin(1e-5));
+    }
+    // From glass into air beyond the critical angle asin(1 / 1.5) = 41.8 degrees: none.
+    Vec3 t{7, 7, 7};
+    CHECK_FALSE(refract(at_angle(0.75f), {0, 1, 0}, 1.5f, t));
+    CHECK(t.x == 7.0f);
+    CHECK(refract(at_angle(0.72f), {0, 1, 0}, 1.5f, t)); // just below it
+    // Mirror reflection keeps the tangential part and flips the normal one.
+    const Vec3 r = reflect(at_angle(0.5f), {0, 1, 0});
+    CHECK(r.x == Approx(std::sin(0.5f)));
+    CHECK(r.y == Approx(std::cos(0.5f)));
+}
+
+TEST_CASE("a clear sphere of index 1 is invisible; one of glass bends and reflects",
+          "[render][optics]") {
+    auto world_with = [](float ior) {
+        WorldInput w;
+        Material clear;
+        clear.transparency = 1.0f;
+        clear.ior = ior;
+        clear.ambient = clear.diffuse = {0, 0, 0};
+        w.materials = {clear};
+        w.geometry.spheres.push_back({Affine::identity(), 1.0f});
+        w.sphere_material = {0};
+        w.background = {0.25f, 0.5f, 0.75f};
+        w.camera = Camera::look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 0.6f);
+        return build_world(std::move(w));
+    };
+    RayStream rays;
+    for (int i = 0; i < 64; ++i) {
+        const float x = -0.15f + 0.3f * float(i) / 63.0f;
+        rays.push(Ray{{x, 0.013f * float(i % 5), 5.0f}, {0, 0, -1}, 0.0f, kInf});
+    }
+    std::vector<Vec3> out(rays.size());
+    WaveCounters counters;
+    shade_waves(world_with(1.0f), rays, {}, out.data(), counters);
+    for (const Vec3& c : out) {
+        CHECK(c.x == 0.25f);
+        CHECK(c.y == 0.5f);
+        CHECK(c.z == 0.75f);
+    }
+    CHECK(counters.refraction == 2 * rays.size()); // in and out of the sphere
+    CHECK(counters.reflection == 0);
+    // Glass: still the background colour seen through it (no absorption, no Fresnel); no total
+    // internal reflection in a sphere (the inside angle equals the refracted one)...
+    WaveCounters glass;
+    std::vector<Vec3> out2(rays.size());
+    shade_waves(world_with(1.5f), rays, {}, out2.data(), glass);
+    CHECK(glass.reflection == 0);
+    for (const Vec3& c : out2) CHECK(c.y == Approx(0.5f));
+}
+
+TEST_CASE("inside a glass block, a steep ray is reflected totally", "[render][optics]") {
+    WorldInput w;
+    Material glass;
+    glass.transparency = 1.0f;
+    glass.ambient = glass.diffuse = {0, 0, 0};
+    w.materials = {glass};
+    w.geometry.boxes.push_back({Affine::identity(), {2, 2, 2}});
+    w.box_material = {0};
+    w.background = {1, 1, 1};
+    const World world = build_world(std::move(w));
+    RayStream rays;
+    // From the centre to the right face (x = 1) at 43.5 degrees from its normal, beyond the
+    // critical angle asin(1 / 1.5) = 41.8: reflected; at 16.7 degrees it leaves.
+    rays.push(Ray{{0, 0, 0}, {1.0f, 0.95f, 0}, 0.0f, kInf});
+    rays.push(Ray{{0, 0, 0}, {1.0f, 0.3f, 0}, 0.0f, kInf});
+    std::vector<Vec3> out(2);
+    WaveCounters c;
+    shade_waves(world, rays, {1, 0.0f}, out.data(), c);
+    CHECK(c.reflection == 1); // the steep ray, reflected at the right face
+    CHECK(c.refraction == 1); // the shallow one, out through it
+}
