@@ -11,6 +11,9 @@ namespace pips {
 
 namespace {
 
+/// Transparent surfaces a shadow ray passes through at most (then it counts as blocked).
+constexpr int kMaxShadowSurfaces = 16;
+
 /// A wave's rays: the ray, which sample it belongs to, and the weight the sample sees it with.
 struct Wave {
     RayStream rays;
@@ -27,6 +30,7 @@ struct Wave {
 struct Scratch {
     Wave current, next;
     std::vector<Wave> shadow; ///< one per light; weight holds the light's unshadowed term
+    Wave through;             ///< shadow rays going on past transparent surfaces
     HitStream hits;
     std::vector<std::uint8_t> blocked;
 };
@@ -36,6 +40,9 @@ struct Scratch {
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
                  Vec3* out, WaveCounters& counters) {
     const int max_depth = settings.max_depth;
+    const bool transparent_scene =
+        std::any_of(world.materials.begin(), world.materials.end(),
+                    [](const Material& m) { return m.transparency > 0.0f; });
     thread_local Scratch scratch;
     const std::size_t n = camera.size(), lights = world.lights.size();
     std::fill(out, out + n, Vec3{0, 0, 0});
@@ -108,11 +115,45 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 ++counters.reflection;
             }
         }
-        for (Wave& s : scratch.shadow) {
-            world.geometry.occluded(s.rays, scratch.blocked);
-            for (std::size_t i = 0; i < s.rays.size(); ++i)
-                if (!scratch.blocked[i]) out[s.owner[i]] += s.weight[i];
+        for (std::size_t j = 0; j < lights; ++j) {
+            Wave& s = scratch.shadow[j];
             counters.shadow += s.rays.size();
+            if (!transparent_scene) {
+                world.geometry.occluded(s.rays, scratch.blocked);
+                for (std::size_t i = 0; i < s.rays.size(); ++i)
+                    if (!scratch.blocked[i]) out[s.owner[i]] += s.weight[i];
+                continue;
+            }
+            // Through transparent surfaces: closest hits, each transparent one passing the
+            // light on attenuated by its transparency and tinted by its diffuse colour, until
+            // the light or an opaque surface.
+            Wave& through = scratch.through;
+            for (int pass = 0; s.rays.size() > 0; ++pass) {
+                world.geometry.intersect(s.rays, hits);
+                through.clear();
+                for (std::size_t i = 0; i < s.rays.size(); ++i) {
+                    if (hits.prim[i] < 0) {
+                        out[s.owner[i]] += s.weight[i];
+                        continue;
+                    }
+                    Hit hit;
+                    hit.prim = hits.prim[i], hit.kind = hits.kind[i];
+                    const Material& m = world.materials[std::size_t(world.material_of(hit))];
+                    const Vec3 passed = s.weight[i] * (m.diffuse * m.transparency);
+                    if (m.transparency <= 0.0f || pass >= kMaxShadowSurfaces ||
+                        max_component(passed) <= 0.0f)
+                        continue;
+                    const Ray r = s.rays.ray(i);
+                    const Vec3 ng{hits.ngx[i], hits.ngy[i], hits.ngz[i]};
+                    // Just past the surface, on the far side from where the ray came.
+                    const Vec3 beyond = dot(ng, r.dir) > 0.0f ? ng : -ng;
+                    const Vec3 o = offset_ray_origin<1>(r.at(hits.t[i]), beyond);
+                    through.push(Ray{o, world.lights[j].position - o, 0.0f, 1.0f}, s.owner[i],
+                                 passed);
+                    ++counters.shadow;
+                }
+                std::swap(s, through);
+            }
         }
         std::swap(scratch.current, scratch.next);
     }

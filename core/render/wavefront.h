@@ -28,7 +28,9 @@ struct WaveSettings {
 /// weighted by the mirror weight (the specular colour unless set), plus the refracted ray
 /// weighted by the transparency (Snell's law with the material's index inside, 1 outside; on
 /// total internal reflection the refracted weight goes to the mirror ray). No Fresnel term, as
-/// in the seed tracer. Shadow rays are stopped by any surface, transparent or not.
+/// in the seed tracer. Shadow rays pass transparent surfaces attenuated by their transparency
+/// and tinted by their diffuse colour (so a red glass die casts a red shadow); in scenes with
+/// no transparent material they are traced with the any-hit kernel.
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
                  Vec3* out, WaveCounters& counters);
 

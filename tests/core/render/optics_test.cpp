@@ -107,3 +107,40 @@ TEST_CASE("inside a glass block, a steep ray is reflected totally", "[render][op
     CHECK(c.reflection == 1); // the steep ray, reflected at the right face
     CHECK(c.refraction == 1); // the shallow one, out through it
 }
+
+TEST_CASE("shadows of transparent surfaces are attenuated and tinted", "[render][optics]") {
+    // A white floor at y = 0 lit from straight above; a pane at y = 5 between them.
+    auto shade_floor = [](float pane_transparency, const Vec3& pane_colour) {
+        WorldInput w;
+        Material floor, pane;
+        floor.ambient = {0, 0, 0};
+        floor.diffuse = {1, 1, 1};
+        pane.ambient = {0, 0, 0};
+        pane.diffuse = pane_colour;
+        pane.transparency = pane_transparency;
+        w.materials = {floor, pane};
+        const float s = 20.0f, p = 3.0f;
+        w.geometry.triangles = {{{-s, 0, -s}, {-s, 0, s}, {s, 0, s}},
+                                {{-s, 0, -s}, {s, 0, s}, {s, 0, -s}},
+                                {{-p, 5, -p}, {-p, 5, p}, {p, 5, p}},
+                                {{-p, 5, -p}, {p, 5, p}, {p, 5, -p}}};
+        w.triangle_material = {0, 0, 1, 1};
+        w.lights = {{{0, 10, 0}, {1, 1, 1}}};
+        const World world = build_world(std::move(w));
+        RayStream rays; // from low at the side, under the pane, onto the floor at the origin
+        rays.push(Ray{{-5, 1, 0.1f}, Vec3{5, -1, -0.1f}, 0.0f, kInf});
+        Vec3 out;
+        WaveCounters c;
+        shade_waves(world, rays, {0, 0.0f}, &out, c);
+        return out;
+    };
+    const Vec3 open = shade_floor(1.0f, {1, 1, 1}); // a clear white pane lets all light through
+    CHECK(open.x == Approx(1.0f).epsilon(1e-4));    // Lambert, light straight above
+    const Vec3 half = shade_floor(0.5f, {1, 1, 1});
+    CHECK(half.x == Approx(0.5f * open.x).epsilon(1e-5));
+    const Vec3 red = shade_floor(1.0f, {1, 0, 0}); // a clear red pane: a red shadow
+    CHECK(red.x == Approx(open.x).epsilon(1e-5));
+    CHECK(red.y == 0.0f);
+    const Vec3 opaque = shade_floor(0.0f, {1, 1, 1});
+    CHECK(opaque.x == 0.0f);
+}
