@@ -121,6 +121,9 @@ void merge_points(const std::vector<Boundary>& a, const std::vector<Boundary>& b
 } // namespace
 
 std::int32_t Tree::add_leaf(Leaf leaf) {
+    static constexpr PrimKind kSource[] = {PrimKind::sphere, PrimKind::cylinder, PrimKind::box,
+                                           PrimKind::triangle, PrimKind::triangle};
+    leaf.source_kind = kSource[int(leaf.kind)];
     leaves_.push_back(std::move(leaf));
     Node n;
     n.op = Op::leaf;
@@ -174,6 +177,12 @@ std::int32_t Tree::surface(std::vector<TriangleInput> triangles) {
     l.bounds = triangle_bounds(triangles);
     l.triangles = std::move(triangles);
     return add_leaf(std::move(l));
+}
+
+void Tree::set_source(std::int32_t leaf_node, PrimKind kind, std::int32_t prim) {
+    Leaf& l = leaves_[std::size_t(nodes_[std::size_t(leaf_node)].a)];
+    l.source_kind = kind;
+    l.source_prim = prim;
 }
 
 std::int32_t Tree::add_op(Op op, std::int32_t a, std::int32_t b) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/geometry/hit.h"
 #include "core/geometry/shapes.h"
 #include "core/math/aabb.h"
 #include "core/math/ray.h"
@@ -28,6 +29,11 @@ struct Leaf {
     Vec3 half_size{1, 1, 1};
     std::vector<TriangleInput> triangles;
     AABB bounds;
+    /// What a Geometry hit on this leaf reports as (kind, prim): by default the leaf's own kind
+    /// (triangle for meshes and surfaces) and 0; meshes and surfaces add the triangle's index
+    /// within the leaf. Callers point it at their per-kind material lists (Tree::set_source).
+    PrimKind source_kind = PrimKind::sphere;
+    std::int32_t source_prim = 0;
 };
 
 /// A node is a leaf (index into Tree::leaves) or an operator over two nodes.
@@ -77,6 +83,9 @@ public:
     std::int32_t unite(std::int32_t a, std::int32_t b);
     std::int32_t subtract(std::int32_t a, std::int32_t b);
     std::int32_t intersect(std::int32_t a, std::int32_t b);
+
+    /// The (kind, prim) that Geometry hits on leaf node `leaf_node` report (see Leaf).
+    void set_source(std::int32_t leaf_node, PrimKind kind, std::int32_t prim);
 
     /// The root is the last node made unless set.
     void set_root(std::int32_t node) { root_ = node; }

@@ -7,6 +7,7 @@
 #include "core/bvh/build.h"
 #include "core/bvh/wide.h"
 #include "core/geometry/box.h"
+#include "core/geometry/csg_packet.h"
 #include "core/geometry/cylinder.h"
 #include "core/geometry/sphere.h"
 #include "core/geometry/triangle.h"
@@ -43,6 +44,7 @@ struct Geometry::Data {
     std::vector<std::int32_t> triangle_id;
     std::vector<ShapeData> shapes[3]; // sphere, cylinder, box, in leaf order
     std::vector<std::int32_t> shape_id[3];
+    std::vector<csg::Tree> csg; // CSG trees in leaf order
     AABB bounds;
     std::size_t triangles = 0, shape_total = 0;
 
@@ -144,6 +146,25 @@ bool leaf_hit1(const Data& d, std::uint32_t first, int count, PrimKind kind, Ray
             hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
             hit.prim = std::int32_t(i) + l;
             hit.kind = std::int32_t(PrimKind::triangle);
+            found = true;
+        }
+        return found;
+    }
+    if (kind == PrimKind::csg) {
+        for (int j = 0; j < count; ++j) {
+            const csg::Tree& tree = d.csg[first + std::size_t(j)];
+            if constexpr (kAny) {
+                if (csg::occluded1(tree, ray)) return true;
+                continue;
+            }
+            const csg::CsgHit h = csg::intersect1(tree, ray);
+            if (!h.hit) continue;
+            ray.tmax = h.at.t;
+            // The leaf and its primitive ride in u and v until finish_hit resolves them.
+            hit.t = h.at.t, hit.u = int_as_float(h.at.leaf), hit.v = int_as_float(h.at.prim);
+            hit.prim = std::int32_t(first) + j;
+            hit.kind = std::int32_t(PrimKind::csg);
+            hit.ng = h.at.n;
             found = true;
         }
         return found;
@@ -312,10 +333,22 @@ HitK<K> miss_hits(const vfloat<K>& tmax) {
 }
 
 /// Maps a hit's leaf-order index to its input index and completes its unit normal.
+/// The (kind, prim) a hit on leaf `leaf`, primitive `prim` of CSG tree `tree` reports.
+void resolve_csg(const Data& d, std::int32_t tree, std::int32_t leaf, std::int32_t prim,
+                 std::int32_t& kind_out, std::int32_t& prim_out) {
+    const csg::Leaf& l = d.csg[std::size_t(tree)].leaves()[std::size_t(leaf)];
+    const bool triangles = l.kind == csg::LeafKind::mesh || l.kind == csg::LeafKind::surface;
+    kind_out = std::int32_t(l.source_kind);
+    prim_out = l.source_prim + (triangles ? prim : 0);
+}
+
 void finish_hit(const Data& d, Hit& h) {
     if (h.prim < 0) return;
     const auto i = std::size_t(h.prim);
-    if (PrimKind(h.kind) == PrimKind::triangle) {
+    if (PrimKind(h.kind) == PrimKind::csg) {
+        resolve_csg(d, h.prim, float_as_int(h.u), float_as_int(h.v), h.kind, h.prim);
+        h.u = h.v = 0.0f;
+    } else if (PrimKind(h.kind) == PrimKind::triangle) {
         h.ng = d.normal[i];
         h.prim = d.triangle_id[i];
     } else {
@@ -365,6 +398,21 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
                 hit.u = select(got, h.u, hit.u);
                 hit.v = select(got, h.v, hit.v);
                 hit.ng = select(got, Vec3v<K>(d.normal[i]), hit.ng);
+            }
+        } else if (kind == PrimKind::csg) {
+            RayK<K> r = rays;
+            r.tmax = tmax;
+            if constexpr (kAny) {
+                got = live & csg::occluded<K>(d.csg[i], r, live);
+                if (none(got)) continue;
+            } else {
+                const csg::CsgHitK<K> h = csg::intersect<K>(d.csg[i], r, live);
+                got = live & h.hit;
+                if (none(got)) continue;
+                t = h.t;
+                hit.ng = select(got, h.n, hit.ng);
+                hit.u = select(got, int_as_float(h.leaf), hit.u);
+                hit.v = select(got, int_as_float(h.prim), hit.v);
             }
         } else {
             RayK<K> r = rays;
@@ -575,12 +623,19 @@ void finish_packet(const Data& d, HitK<K>& hit, const vbool<K>& found) {
     const std::uint32_t shape_bits = movemask(found) & ~movemask(tri);
     if (shape_bits) {
         alignas(64) std::int32_t prim[K], kind[K];
-        store(prim, hit.prim), store(kind, hit.kind);
+        alignas(64) float u[K], v[K];
+        store(prim, hit.prim), store(kind, hit.kind), store(u, hit.u), store(v, hit.v);
         for (std::uint32_t bits = shape_bits; bits; bits &= bits - 1) {
             const int l = std::countr_zero(bits);
-            prim[l] = d.shape_id[shape_slot(PrimKind(kind[l]))][std::size_t(prim[l])];
+            if (PrimKind(kind[l]) == PrimKind::csg) {
+                resolve_csg(d, prim[l], float_as_int(u[l]), float_as_int(v[l]), kind[l], prim[l]);
+                u[l] = v[l] = 0.0f;
+            } else {
+                prim[l] = d.shape_id[shape_slot(PrimKind(kind[l]))][std::size_t(prim[l])];
+            }
         }
-        hit.prim = load<K>(prim);
+        hit.prim = load<K>(prim), hit.kind = load<K>(kind);
+        hit.u = load<K>(u), hit.v = load<K>(v);
     }
     hit.prim = select(found, hit.prim, I(-1));
 }
@@ -630,6 +685,10 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
                         PrimKind::box, std::uint32_t(i)});
     }
 
+    for (std::size_t i = 0; i < input.csg.size(); ++i)
+        if (!input.csg[i].nodes().empty())
+            refs.push_back({input.csg[i].bounds(), PrimKind::csg, std::uint32_t(i)});
+
     bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
     // Sized once: growing nine arrays by push_back costs page faults and copies.
     const std::size_t n_tri = input.triangles.size() + kLeafLanes;
@@ -653,6 +712,10 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
                 d.triangle_id.push_back(std::int32_t(id));
                 d.normal.push_back(cross(t.v1 - t.v0, t.v2 - t.v0));
             }
+        } else if (kind == PrimKind::csg) {
+            n.first = std::uint32_t(d.csg.size());
+            for (int j = 0; j < n.count(); ++j)
+                d.csg.push_back(input.csg[tree.order[first + std::uint32_t(j)].index]);
         } else {
             const int slot = shape_slot(kind);
             n.first = std::uint32_t(d.shapes[slot].size());

@@ -8,6 +8,7 @@
 #include "core/bvh/build_report.h"
 #include "core/bvh/config.h"
 #include "core/bvh/stats.h"
+#include "core/geometry/csg.h"
 #include "core/geometry/hit.h"
 #include "core/geometry/ray_stream.h"
 #include "core/geometry/shapes.h"
@@ -20,6 +21,10 @@ struct GeometryInput {
     std::vector<SphereInput> spheres;
     std::vector<CylinderInput> cylinders;
     std::vector<BoxInput> boxes;
+    /// Each tree is one BVH primitive with the tree's bounds; its hits report the leaf's
+    /// csg::Leaf::source_kind and source_prim (plus the triangle within a mesh or surface leaf),
+    /// u = v = 0, and the normal out of the constructed volume.
+    std::vector<csg::Tree> csg;
 };
 
 class Geometry {

@@ -8,7 +8,9 @@
 namespace pips {
 
 /// The primitive kinds a BVH leaf can hold, one kind per leaf.
-enum class PrimKind : std::int32_t { triangle = 0, sphere = 1, cylinder = 2, box = 3 };
+/// csg is a BVH leaf of CSG trees (core/geometry/csg.h); hits never report it, they report the
+/// kind and index of the tree's leaf primitive that was hit (csg::Leaf::source_kind/prim).
+enum class PrimKind : std::int32_t { triangle = 0, sphere = 1, cylinder = 2, box = 3, csg = 4 };
 
 /// prim is the index of the primitive in its kind's input list (see Geometry); -1 for a miss.
 /// t is the ray parameter (in units of the ray's direction as given, not normalised); for
