@@ -1,6 +1,7 @@
 #pragma once
 // World: what the renderer reads. Immutable once built, shared by all render threads.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,10 +26,18 @@ struct Material {
     Vec3 mirror_weight() const { return reflectivity ? *reflectivity : specular; }
 };
 
-struct PointLight {
-    Vec3 position;
+/// Inventor's PointLight, DirectionalLight and SpotLight, with hard shadows (core/render/light.h
+/// has what each sends toward a point).
+struct Light {
+    enum class Kind : std::uint8_t { point, directional, spot };
+    Vec3 position;  ///< point, spot
     Vec3 intensity; ///< colour times Inventor's intensity
+    Kind kind = Kind::point;
+    Vec3 direction{0, 0, -1};        ///< unit, the way the light travels: directional, spot
+    float cut_off_angle = 0.785398f; ///< spot: radians from the axis beyond which it is dark
+    float drop_off_rate = 0.0f;      ///< spot: 0 (even) .. 1 (sharply peaked)
 };
+using PointLight = Light;
 
 struct World {
     std::string name;
@@ -36,7 +45,7 @@ struct World {
     std::vector<Material> materials;
     /// Material of each primitive, by kind and input index (as Hit::kind and Hit::prim).
     std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
-    std::vector<PointLight> lights;
+    std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1}; ///< scales every material's ambient term
     Vec3 background{0, 0, 0};
     Camera camera;
@@ -62,7 +71,7 @@ struct WorldInput {
     GeometryInput geometry;
     std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
     std::vector<Material> materials;
-    std::vector<PointLight> lights;
+    std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1};
     Vec3 background{0, 0, 0};
     Camera camera;

@@ -93,14 +93,15 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         case LightKind::point:
             w.lights.push_back({l.position, power});
             break;
-        case LightKind::spot:
-            w.lights.push_back({l.position, power});
-            once("spot", l.pos, "spot lights are drawn as point lights yet (no cone)");
+        case LightKind::spot: {
+            pips::Light spot{l.position, power, pips::Light::Kind::spot, l.direction};
+            spot.cut_off_angle = l.cut_off_angle;
+            spot.drop_off_rate = l.drop_off_rate;
+            w.lights.push_back(spot);
             break;
+        }
         case LightKind::directional:
-            // Far enough that its rays are nearly parallel over the scene.
-            w.lights.push_back({centre - l.direction * (1e3f * radius), power});
-            once("directional", l.pos, "directional lights are drawn as distant point lights yet");
+            w.lights.push_back({{0, 0, 0}, power, pips::Light::Kind::directional, l.direction});
             break;
         case LightKind::area:
             w.lights.push_back({l.corner + (l.edge_u + l.edge_v) * 0.5f, power});

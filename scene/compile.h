@@ -9,9 +9,8 @@ namespace pips::scene {
 
 /// Flattens the description into a World and builds its BVH. What the renderer cannot show yet
 /// is reported through `warn` (once per kind, at the first place it occurs) and approximated or
-/// left out: CSG trees (left out), directional lights (a point light far up the light's
-/// direction), spot lights (a point light: no cone), area lights (a point light at the centre:
-/// hard shadows), transparency and texture maps (ignored). Without a camera the view is
+/// left out: CSG trees (left out), area lights (a point light at the centre: hard shadows),
+/// texture maps (ignored). Without a camera the view is
 /// Inventor's viewAll: along -z at the whole scene, 45 degrees high; without lights, a headlight
 /// at the camera (as Inventor's viewers add). Throws pips::Error for an empty scene (nothing to
 /// render).

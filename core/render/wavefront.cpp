@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/math/offset.h"
+#include "core/render/light.h"
 #include "core/render/optics.h"
 
 namespace pips {
@@ -83,17 +84,17 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             const float exponent = std::max(1.0f, 128.0f * m.shininess);
             const bool specular = max_component(m.specular) > 0.0f;
             for (std::size_t j = 0; j < lights; ++j) {
-                const PointLight& light = world.lights[j];
-                const Vec3 to_light = light.position - origin;
-                if (dot(nrm, to_light) <= 0.0f) continue;
-                const Vec3 l = normalize(to_light);
-                Vec3 seen = m.diffuse * light.intensity * dot(nrm, l);
+                const Light& light = world.lights[j];
+                const Ray to_light = shadow_ray(light, origin);
+                if (dot(nrm, to_light.dir) <= 0.0f) continue;
+                const Vec3 l = normalize(to_light.dir);
+                const Vec3 arriving = light_arriving(light, l);
+                if (max_component(arriving) <= 0.0f) continue;
+                Vec3 seen = m.diffuse * arriving * dot(nrm, l);
                 const float n_dot_h = dot(nrm, normalize(l + view));
                 if (specular && n_dot_h > 0.0f)
-                    seen += m.specular * light.intensity * std::pow(n_dot_h, exponent);
-                if (opaque > 0.0f)
-                    scratch.shadow[j].push(Ray{origin, to_light, 0.0f, 1.0f}, wave.owner[i],
-                                           wl * seen);
+                    seen += m.specular * arriving * std::pow(n_dot_h, exponent);
+                if (opaque > 0.0f) scratch.shadow[j].push(to_light, wave.owner[i], wl * seen);
             }
             if (depth >= max_depth) continue;
             Vec3 mirror = w * m.mirror_weight();
@@ -148,8 +149,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                     // Just past the surface, on the far side from where the ray came.
                     const Vec3 beyond = dot(ng, r.dir) > 0.0f ? ng : -ng;
                     const Vec3 o = offset_ray_origin<1>(r.at(hits.t[i]), beyond);
-                    through.push(Ray{o, world.lights[j].position - o, 0.0f, 1.0f}, s.owner[i],
-                                 passed);
+                    through.push(shadow_ray(world.lights[j], o), s.owner[i], passed);
                     ++counters.shadow;
                 }
                 std::swap(s, through);

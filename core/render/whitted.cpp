@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/math/offset.h"
+#include "core/render/light.h"
 
 namespace pips {
 
@@ -35,16 +36,18 @@ Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int d
     Vec3 colour = m.emissive + m.ambient * world.ambient_light;
     const float exponent = std::max(1.0f, 128.0f * m.shininess);
     const bool specular = max_component(m.specular) > 0.0f;
-    for (const PointLight& light : world.lights) {
-        const Vec3 to_light = light.position - origin;
-        if (dot(n, to_light) <= 0.0f) continue;
+    for (const Light& light : world.lights) {
+        const Ray to_light = shadow_ray(light, origin);
+        if (dot(n, to_light.dir) <= 0.0f) continue;
+        const Vec3 l = normalize(to_light.dir);
+        const Vec3 arriving = light_arriving(light, l);
+        if (max_component(arriving) <= 0.0f) continue;
         ++counters.shadow;
-        if (world.geometry.occluded1(Ray{origin, to_light, 0.0f, 1.0f})) continue;
-        const Vec3 l = normalize(to_light);
-        colour += m.diffuse * light.intensity * dot(n, l);
+        if (world.geometry.occluded1(to_light)) continue;
+        colour += m.diffuse * arriving * dot(n, l);
         const float n_dot_h = dot(n, normalize(l + view));
         if (specular && n_dot_h > 0.0f)
-            colour += m.specular * light.intensity * std::pow(n_dot_h, exponent);
+            colour += m.specular * arriving * std::pow(n_dot_h, exponent);
     }
     if (depth < max_depth && max_component(m.specular) > 1.0f / 256.0f) {
         const Vec3 d = ray.dir - n * (2.0f * dot(ray.dir, n));

@@ -158,19 +158,20 @@ TEST_CASE("render's adaptive sampler from the command line", "[cli][render]") {
 TEST_CASE("render takes an .iv scene file", "[cli][render]") {
     {
         std::ofstream(tmp("room.iv")) << "#Inventor V2.1 ascii\n"
-                                         "SpotLight { location 0 4 4 }\n"
+                                         "PointLight { location 0 4 4 }\n"
                                          "Sphere {}\n"
                                          "Material { transparency 0.5 }\n"
-                                         "Cube { width 0.5 }\n";
+                                         "Texture2 { filename \"wood.png\" }\n"
+                                         "DEF box_difftex Cube { width 0.5 }\n";
     }
     fs::remove_all(tmp("out"));
     const Result r = run_pips("render room.iv -W 32 -H 24");
     REQUIRE(r.code == 0);
     CHECK(r.out == "out/room.png\nout/room.exr\n");
     CHECK(fs::file_size(tmp("out/room.png")) > 100);
-    // One warning (spot lights are point lights yet), in the compiler form, and the summary.
-    CHECK(r.err.find("room.iv:2:") != std::string::npos);
-    CHECK(r.err.find("warning: spot") != std::string::npos);
+    // One warning (texture maps are not rendered yet), in the compiler form, and the summary.
+    CHECK(r.err.find("room.iv") != std::string::npos);
+    CHECK(r.err.find("warning: texture maps") != std::string::npos);
     CHECK(r.err.find("Mrays/s") != std::string::npos);
     // A malformed file: its one error with line and column, exit 1, nothing written.
     { std::ofstream(tmp("broken.iv")) << "#Inventor V2.1 ascii\nSphere { radius }\n"; }

@@ -62,19 +62,26 @@ TEST_CASE("shapes, meshes, materials, lights and camera reach the world", "[scen
     CHECK(floor.t == Approx(6.0f));
 }
 
-TEST_CASE("what cannot be rendered yet is said once and approximated", "[scene][compile]") {
+TEST_CASE("light kinds reach the world; what cannot be rendered yet is said once",
+          "[scene][compile]") {
     std::vector<scene::Warning> warnings;
-    const World w = scene::compile_scene(read_scene("DirectionalLight { direction 0 -1 0 }\n"
-                                                    "DirectionalLight { direction 1 -1 0 }\n"
-                                                    "Material { transparency 0.5 }\nSphere {}\n"),
-                                         [&](const scene::Warning& x) { warnings.push_back(x); });
-    REQUIRE(warnings.size() == 1); // one for both directional lights
-    CHECK(warnings[0].message.find("directional") != std::string::npos);
-    CHECK(warnings[0].pos.line == 2);           // the first one's place (after the header line)
+    const World w = scene::compile_scene(
+        read_scene("DirectionalLight { direction 0 -1 0 }\n"
+                   "SpotLight { location 0 5 0 direction 0 -1 0 cutOffAngle 0.3 dropOffRate 0.5 }\n"
+                   "Material { transparency 0.5 }\nSphere {}\n"
+                   "Texture2 { filename \"wood.png\" }\nDEF a_difftex Cube {}\n"
+                   "DEF b_difftex Cube {}\n"),
+        [&](const scene::Warning& x) { warnings.push_back(x); });
+    REQUIRE(warnings.size() == 1); // one for both textured cubes
+    CHECK(warnings[0].message.find("texture maps") != std::string::npos);
+    REQUIRE(w.lights.size() == 2);
+    CHECK(w.lights[0].kind == Light::Kind::directional);
+    CHECK(w.lights[0].direction.y == -1.0f);
+    CHECK(w.lights[1].kind == Light::Kind::spot);
+    CHECK(w.lights[1].cut_off_angle == Approx(0.3f));
+    CHECK(w.lights[1].drop_off_rate == Approx(0.5f));
     CHECK(w.materials[0].transparency == 0.5f); // rendered: refraction
     CHECK(w.materials[0].ior == 1.5f);
-    REQUIRE(w.lights.size() == 2);
-    CHECK(w.lights[0].position.y > 100.0f); // far up, against the light's direction
     // No camera: Inventor's viewAll, looking down -z at the whole scene.
     CHECK(w.camera.forward.z == Approx(-1.0f));
     CHECK(w.camera.position.z > 1.0f);

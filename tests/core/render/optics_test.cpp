@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/render/camera.h"
+#include "core/render/light.h"
 #include "core/render/optics.h"
 #include "core/render/wavefront.h"
 
@@ -143,4 +144,26 @@ TEST_CASE("shadows of transparent surfaces are attenuated and tinted", "[render]
     CHECK(red.y == 0.0f);
     const Vec3 opaque = shade_floor(0.0f, {1, 1, 1});
     CHECK(opaque.x == 0.0f);
+}
+
+TEST_CASE("lights: point, directional and spot", "[render][light]") {
+    const Vec3 o{0, 0, 0};
+    const Light point{{0, 4, 0}, {1, 1, 1}};
+    const Ray rp = shadow_ray(point, o);
+    CHECK(rp.dir.y == 4.0f);
+    CHECK(rp.tmax == 1.0f);
+    const Light sun{{0, 0, 0}, {2, 2, 2}, Light::Kind::directional, {0, -1, 0}};
+    const Ray rs = shadow_ray(sun, o);
+    CHECK(rs.dir.y == 1.0f);
+    CHECK(rs.tmax == kInf);
+    CHECK(light_arriving(sun, {0, 1, 0}).x == 2.0f);
+    // A spot pointing down with a 0.3 rad cut-off: lit on the axis, dark at 0.35 rad.
+    Light spot{{0, 4, 0}, {1, 1, 1}, Light::Kind::spot, {0, -1, 0}};
+    spot.cut_off_angle = 0.3f;
+    CHECK(light_arriving(spot, {0, 1, 0}).x == 1.0f);
+    CHECK(light_arriving(spot, {std::sin(0.25f), std::cos(0.25f), 0}).x == 1.0f);
+    CHECK(light_arriving(spot, {std::sin(0.35f), std::cos(0.35f), 0}).x == 0.0f);
+    spot.drop_off_rate = 0.5f; // cos^64 of the angle from the axis
+    CHECK(light_arriving(spot, {std::sin(0.2f), std::cos(0.2f), 0}).x ==
+          Approx(std::pow(std::cos(0.2f), 64.0f)));
 }

@@ -1,0 +1,32 @@
+#pragma once
+// What a light sends toward a shading point: the shadow ray to test and the light's intensity
+// along it.
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/math/ray.h"
+#include "core/world.h"
+
+namespace pips {
+
+/// The shadow ray from origin toward the light: to its position over (0, 1] for point and spot
+/// lights, along -direction to infinity for directional ones.
+inline Ray shadow_ray(const Light& light, const Vec3& origin) {
+    if (light.kind == Light::Kind::directional) return {origin, -light.direction, 0.0f, kInf};
+    return {origin, light.position - origin, 0.0f, 1.0f};
+}
+
+/// The intensity arriving along the unit direction `to_light` (from the point toward the
+/// light): constant for point and directional lights; for a spot light zero beyond the cut-off
+/// angle and inside it cos^(128 dropOffRate) of the angle from the axis, as OpenGL's spot
+/// exponent (Inventor's SoSpotLight maps dropOffRate onto it).
+inline Vec3 light_arriving(const Light& light, const Vec3& to_light) {
+    if (light.kind != Light::Kind::spot) return light.intensity;
+    const float c = -dot(to_light, light.direction);
+    if (c < std::cos(light.cut_off_angle) || c <= 0.0f) return {0, 0, 0};
+    return light.drop_off_rate > 0.0f ? light.intensity * std::pow(c, 128.0f * light.drop_off_rate)
+                                      : light.intensity;
+}
+
+} // namespace pips
