@@ -43,6 +43,8 @@ struct RenderOptions {
     std::uint64_t seed = 0;
     int depth = 8;
     float cutoff = 1.0f / 256.0f;
+    int shadow_samples = 9;
+    int shadow_refine = 2;
     int threads = 0;
     std::vector<std::string> aovs;
     std::string preview;
@@ -143,6 +145,8 @@ int run_render(RenderOptions o) {
     settings.sampling.seed = o.seed;
     settings.max_depth = o.depth;
     settings.cutoff = o.cutoff;
+    settings.shadow_samples = o.shadow_samples;
+    settings.shadow_refine = o.shadow_refine;
     settings.aovs = o.aovs;
     try {
         check_adaptive_settings(settings.sampling);
@@ -291,6 +295,22 @@ Run add_render(CLI::App& app) {
     cmd->add_option("--reference", o->reference,
                     "Print the RMSE and PSNR of the result against this image (same size)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--shadow-samples", o->shadow_samples,
+                    "Area lights: first shadow rays per point, on a jittered n x n grid (a square)")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                const int n = std::stoi(v);
+                const int r = int(std::lround(std::sqrt(double(n))));
+                if (n < 1 || n > 1024 || r * r != n)
+                    return "must be a square from 1 to 1024, got " + v;
+                return {};
+            },
+            "SQUARE"))
+        ->capture_default_str();
+    cmd->add_option("--shadow-refine", o->shadow_refine,
+                    "Area lights: in the penumbra, a grid this many times finer per side (1: off)")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str();
     cmd->add_option("--cutoff", o->cutoff,
                     "No secondary ray whose weight is below this in every channel")
         ->check(CLI::Range(0.0f, 1.0f))

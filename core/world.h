@@ -29,13 +29,16 @@ struct Material {
 /// Inventor's PointLight, DirectionalLight and SpotLight, with hard shadows (core/render/light.h
 /// has what each sends toward a point).
 struct Light {
-    enum class Kind : std::uint8_t { point, directional, spot };
+    enum class Kind : std::uint8_t { point, directional, spot, area };
     Vec3 position;  ///< point, spot
     Vec3 intensity; ///< colour times Inventor's intensity
     Kind kind = Kind::point;
     Vec3 direction{0, 0, -1};        ///< unit, the way the light travels: directional, spot
     float cut_off_angle = 0.785398f; ///< spot: radians from the axis beyond which it is dark
     float drop_off_rate = 0.0f;      ///< spot: 0 (even) .. 1 (sharply peaked)
+    /// area: the parallelogram position + s edge_u + t edge_v (s, t in [0, 1]), emitting
+    /// `intensity` in all, toward its front (along edge_u x edge_v) only.
+    Vec3 edge_u{0, 0, 0}, edge_v{0, 0, 0};
 };
 using PointLight = Light;
 

@@ -103,12 +103,23 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         case LightKind::directional:
             w.lights.push_back({{0, 0, 0}, power, pips::Light::Kind::directional, l.direction});
             break;
-        case LightKind::area:
-            w.lights.push_back({l.corner + (l.edge_u + l.edge_v) * 0.5f, power});
-            once("area", l.pos,
-                 "area lights are drawn as point lights at their centre yet "
-                 "(hard shadows)");
+        case LightKind::area: {
+            pips::Light area{l.corner, power, pips::Light::Kind::area};
+            area.edge_u = l.edge_u, area.edge_v = l.edge_v;
+            w.lights.push_back(area);
+            // Seen by camera rays too: the face, glowing in the light's colour.
+            pips::Material glow;
+            glow.ambient = glow.diffuse = {0, 0, 0};
+            glow.emissive = power;
+            w.materials.push_back(glow);
+            const Vec3 a = l.corner, b = l.corner + l.edge_u, c = b + l.edge_v,
+                       e = l.corner + l.edge_v;
+            w.geometry.triangles.push_back({a, b, c});
+            w.geometry.triangles.push_back({a, c, e});
+            w.triangle_material.push_back(int(w.materials.size() - 1));
+            w.triangle_material.push_back(int(w.materials.size() - 1));
             break;
+        }
         }
     }
     if (d.camera) {

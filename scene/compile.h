@@ -9,8 +9,8 @@ namespace pips::scene {
 
 /// Flattens the description into a World and builds its BVH. What the renderer cannot show yet
 /// is reported through `warn` (once per kind, at the first place it occurs) and approximated or
-/// left out: CSG trees (left out), area lights (a point light at the centre: hard shadows),
-/// texture maps (ignored). Without a camera the view is
+/// left out: CSG trees (left out), texture maps (ignored). An area light is also two emissive
+/// triangles, so camera rays see it. Without a camera the view is
 /// Inventor's viewAll: along -z at the whole scene, 45 degrees high; without lights, a headlight
 /// at the camera (as Inventor's viewers add). Throws pips::Error for an empty scene (nothing to
 /// render).

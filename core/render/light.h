@@ -17,6 +17,11 @@ inline Ray shadow_ray(const Light& light, const Vec3& origin) {
     return {origin, light.position - origin, 0.0f, 1.0f};
 }
 
+/// The point of an area light at (s, t) in [0, 1]^2.
+inline Vec3 area_point(const Light& light, float s, float t) {
+    return light.position + light.edge_u * s + light.edge_v * t;
+}
+
 /// The intensity arriving along the unit direction `to_light` (from the point toward the
 /// light): constant for point and directional lights; for a spot light zero beyond the cut-off
 /// angle and inside it cos^(128 dropOffRate) of the angle from the axis, as OpenGL's spot

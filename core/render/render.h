@@ -17,6 +17,8 @@ struct RenderSettings {
     AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
     int max_depth = 8;            ///< bounces (mirror or refraction) after the camera ray
     float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this everywhere
+    int shadow_samples = 9;       ///< area lights: first shadow rays per point (a square)
+    int shadow_refine = 2;        ///< penumbra: refine^2 times as many more; 1 turns it off
     /// Extra channels: "spp" (samples per pixel), and from each pixel's centre ray "depth",
     /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
     /// primitive tests).

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "core/math/offset.h"
 #include "core/render/light.h"
 #include "core/render/optics.h"
+#include "core/render/sample_hash.h"
 
 namespace pips {
 
@@ -28,7 +30,19 @@ struct Wave {
 };
 
 /// Per thread, reused call after call: the buffers of the waves, so a batch allocates nothing.
+/// A shading point waiting for an area light's shadow rays.
+struct AreaPoint {
+    Vec3 origin, normal, view, weight;
+    std::uint32_t light, owner, material;
+};
+
 struct Scratch {
+    std::vector<AreaPoint> area_points;
+    RayStream area_rays;
+    std::vector<std::uint32_t> area_of;                ///< the area point of each area ray
+    std::vector<Vec3> area_seen;                       ///< each area ray's unshadowed term
+    std::vector<Vec3> area_sum;                        ///< per point: terms of visible rays
+    std::vector<std::uint32_t> area_hit, area_rays_of; ///< per point: visible rays, all rays
     Wave current, next;
     std::vector<Wave> shadow; ///< one per light; weight holds the light's unshadowed term
     Wave through;             ///< shadow rays going on past transparent surfaces
@@ -37,6 +51,88 @@ struct Scratch {
 };
 
 } // namespace
+
+/// Shadow rays for one pass of n x n jittered cells over the light, for the area points listed
+/// in `points` (indices into scratch.area_points).
+void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint32_t>& points,
+                    int n, int pass) {
+    for (const std::uint32_t a : points) {
+        const AreaPoint& p = sc.area_points[a];
+        const Light& light = world.lights[p.light];
+        const Material& m = world.materials[p.material];
+        const float exponent = std::max(1.0f, 128.0f * m.shininess);
+        const Vec3 front = cross(light.edge_u, light.edge_v);
+        // Jitter from the point itself, so it does not depend on batches or threads.
+        std::uint32_t bits[3];
+        std::memcpy(bits, &p.origin, sizeof bits);
+        const std::uint64_t key = std::uint64_t(bits[0]) << 32 | bits[1];
+        for (int cy = 0; cy < n; ++cy)
+            for (int cx = 0; cx < n; ++cx) {
+                const std::uint64_t cell = std::uint64_t(pass) << 40 | std::uint64_t(cy * n + cx);
+                const float s =
+                    (float(cx) + hash_uniform(key, bits[2], cell, p.light * 2)) / float(n);
+                const float t =
+                    (float(cy) + hash_uniform(key, bits[2], cell, p.light * 2 + 1)) / float(n);
+                const Vec3 to = area_point(light, s, t) - p.origin;
+                sc.area_rays_of[a] += 1;
+                // Behind the point's surface or the light's back: this ray sees nothing.
+                if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) continue;
+                const Vec3 l = normalize(to);
+                Vec3 seen = m.diffuse * light.intensity * dot(p.normal, l);
+                const float n_dot_h = dot(p.normal, normalize(l + p.view));
+                if (max_component(m.specular) > 0.0f && n_dot_h > 0.0f)
+                    seen += m.specular * light.intensity * std::pow(n_dot_h, exponent);
+                // Short of the light's own surface, which may be geometry too.
+                sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
+                sc.area_of.push_back(a);
+                sc.area_seen.push_back(seen);
+            }
+    }
+}
+
+/// Traces the pushed area-light shadow rays and adds the visible ones' terms per point.
+void trace_area_rays(const World& world, Scratch& sc, WaveCounters& counters) {
+    world.geometry.occluded(sc.area_rays, sc.blocked);
+    for (std::size_t i = 0; i < sc.area_rays.size(); ++i) {
+        if (sc.blocked[i]) continue;
+        sc.area_sum[sc.area_of[i]] += sc.area_seen[i];
+        ++sc.area_hit[sc.area_of[i]];
+    }
+    counters.shadow += sc.area_rays.size();
+    sc.area_rays.clear(), sc.area_of.clear(), sc.area_seen.clear();
+}
+
+/// Soft shadows of area lights by the seed's adaptive rule (WaveSettings::shadow_samples): the
+/// light's intensity is shared out over the rays a point sends, each visible ray adding its
+/// Lambert and Phong terms toward its point of the light. A ray that is behind the shading
+/// point's surface or reaches the light's back counts as dark, not as disagreement.
+void shade_area_lights(const World& world, const WaveSettings& settings, Scratch& sc, Vec3* out,
+                       WaveCounters& counters) {
+    const std::size_t count = sc.area_points.size();
+    if (count == 0) return;
+    const int n = std::max(1, int(std::lround(std::sqrt(double(settings.shadow_samples)))));
+    sc.area_sum.assign(count, Vec3{0, 0, 0});
+    sc.area_hit.assign(count, 0);
+    sc.area_rays_of.assign(count, 0);
+    std::vector<std::uint32_t> all(count);
+    for (std::size_t a = 0; a < count; ++a) all[a] = std::uint32_t(a);
+    push_area_rays(world, sc, all, n, 0);
+    std::vector<std::uint32_t> traced(count);
+    for (std::size_t a = 0; a < count; ++a) traced[a] = sc.area_rays_of[a];
+    trace_area_rays(world, sc, counters);
+    // Penumbra: some of the first rays reached the light and some did not.
+    std::vector<std::uint32_t> penumbra;
+    for (std::size_t a = 0; a < count; ++a)
+        if (sc.area_hit[a] > 0 && sc.area_hit[a] < traced[a]) penumbra.push_back(std::uint32_t(a));
+    if (settings.shadow_refine > 1 && !penumbra.empty()) {
+        push_area_rays(world, sc, penumbra, n * settings.shadow_refine, 1);
+        trace_area_rays(world, sc, counters);
+    }
+    for (std::size_t a = 0; a < count; ++a) {
+        const AreaPoint& p = sc.area_points[a];
+        out[p.owner] += p.weight * sc.area_sum[a] / float(sc.area_rays_of[a]);
+    }
+}
 
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
                  Vec3* out, WaveCounters& counters) {
@@ -54,7 +150,9 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
     // packets, rays to two lights in turn would not (mixed octants).
     scratch.shadow.resize(lights);
     HitStream& hits = scratch.hits;
+    std::vector<AreaPoint>& area_points = scratch.area_points;
     for (int depth = 0; depth <= max_depth && wave.rays.size() > 0; ++depth) {
+        area_points.clear();
         world.geometry.intersect(wave.rays, hits);
         for (Wave& s : scratch.shadow) s.clear();
         Wave& next = scratch.next;
@@ -85,6 +183,11 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             const bool specular = max_component(m.specular) > 0.0f;
             for (std::size_t j = 0; j < lights; ++j) {
                 const Light& light = world.lights[j];
+                if (light.kind == Light::Kind::area) {
+                    area_points.push_back({origin, nrm, view, wl, std::uint32_t(j), wave.owner[i],
+                                           std::uint32_t(world.material_of(hit))});
+                    continue;
+                }
                 const Ray to_light = shadow_ray(light, origin);
                 if (dot(nrm, to_light.dir) <= 0.0f) continue;
                 const Vec3 l = normalize(to_light.dir);
@@ -155,6 +258,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 std::swap(s, through);
             }
         }
+        shade_area_lights(world, settings, scratch, out, counters);
         std::swap(scratch.current, scratch.next);
     }
 }

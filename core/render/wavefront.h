@@ -21,6 +21,12 @@ struct WaveCounters {
 struct WaveSettings {
     int max_depth = 8;            ///< bounces (reflection or refraction) after the camera ray
     float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this in every channel
+    /// Area lights, the seed's rule: shadow rays to jittered points of an n x n grid over the
+    /// light (n * n = shadow_samples, a square); where they disagree (penumbra), refine^2 times
+    /// as many more on a grid refine times as fine. 9 and 2: 9 rays in full light or shadow,
+    /// 9 + 36 = 45 in the penumbra; refine 1 turns the refinement off.
+    int shadow_samples = 9;
+    int shadow_refine = 2;
 };
 
 /// Shades the rays of `camera` (n = camera.size()) into out[0 .. n). A hit's colour is its

@@ -167,3 +167,46 @@ TEST_CASE("lights: point, directional and spot", "[render][light]") {
     CHECK(light_arriving(spot, {std::sin(0.2f), std::cos(0.2f), 0}).x ==
           Approx(std::pow(std::cos(0.2f), 64.0f)));
 }
+
+TEST_CASE("area lights: 9 shadow rays in full light or shadow, 45 in the penumbra",
+          "[render][light][area]") {
+    // A floor at y = 0, a 1 x 1 area light facing down at y = 4 over the origin, and an opaque
+    // square at y = 2 over x in [1, 3]: from x = 3 the light is hidden, from x = -2 in full
+    // view, and from x = 2 partly (the square's soft shadow edge).
+    WorldInput w;
+    Material floor, blocker;
+    floor.ambient = blocker.ambient = {0, 0, 0};
+    w.materials = {floor, blocker};
+    const float s = 20.0f;
+    w.geometry.triangles = {{{-s, 0, -s}, {-s, 0, s}, {s, 0, s}},
+                            {{-s, 0, -s}, {s, 0, s}, {s, 0, -s}},
+                            {{1, 2, -2}, {1, 2, 2}, {3, 2, 2}},
+                            {{1, 2, -2}, {3, 2, 2}, {3, 2, -2}}};
+    w.triangle_material = {0, 0, 1, 1};
+    Light area{{-0.5f, 4, -0.5f}, {1, 1, 1}, Light::Kind::area};
+    area.edge_u = {1, 0, 0}, area.edge_v = {0, 0, 1}; // front: u x v = (0, -1, 0), down
+    w.lights = {area};
+    const World world = build_world(std::move(w));
+    auto shade_at = [&](float x, int samples, int refine) {
+        RayStream rays;
+        rays.push(Ray{{x, 1, 0.1f}, {0, -1, 0}, 0.0f, kInf});
+        Vec3 out;
+        WaveCounters c;
+        shade_waves(world, rays, {0, 0.0f, samples, refine}, &out, c);
+        return std::pair{out.x, c.shadow};
+    };
+    const auto [lit, lit_rays] = shade_at(-2.0f, 9, 2);
+    const auto [dark, dark_rays] = shade_at(3.0f, 9, 2);
+    const auto [soft, soft_rays] = shade_at(2.0f, 9, 2);
+    CHECK(lit_rays == 9);
+    CHECK(dark_rays == 9);
+    CHECK(soft_rays == 45);
+    CHECK(lit > 0.0f);
+    CHECK(dark == 0.0f);
+    CHECK(soft > 0.0f);
+    CHECK(soft < shade_at(2.0f, 9, 1).first + 0.5f); // refined, still a penumbra value
+    CHECK(shade_at(2.0f, 9, 1).second == 9);         // refinement off
+    // Lit, the estimate is the Lambert term averaged over the light: near that of a point light
+    // at its centre (0, 4, 0), seen from (-2, 0, 0.1): diffuse 0.8 times cos = 4 / |(2, 4, 0.1)|.
+    CHECK(lit == Approx(0.8f * 4.0f / std::sqrt(20.01f)).epsilon(0.05));
+}
