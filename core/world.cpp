@@ -1,5 +1,7 @@
 #include "core/world.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 namespace pips {
@@ -18,6 +20,21 @@ World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* re
     check(in.sphere_material, in.geometry.spheres.size(), "sphere");
     check(in.cylinder_material, in.geometry.cylinders.size(), "cylinder");
     check(in.box_material, in.geometry.boxes.size(), "box");
+    std::size_t csg_sources = 0;
+    for (const csg::Tree& t : in.geometry.csg)
+        for (const csg::Leaf& l : t.leaves())
+            if (l.source_kind == PrimKind::csg)
+                csg_sources =
+                    std::max(csg_sources, std::size_t(l.source_prim) +
+                                              std::max<std::size_t>(1, l.triangles.size()));
+    if (in.csg_material.size() < csg_sources)
+        throw Error(std::string("scene '") + in.name + "': CSG leaves name " +
+                    std::to_string(csg_sources) + " materials but " +
+                    std::to_string(in.csg_material.size()) + " are given");
+    for (int m : in.csg_material)
+        if (m < 0 || std::size_t(m) >= in.materials.size())
+            throw Error(std::string("scene '") + in.name + "': CSG material index " +
+                        std::to_string(m) + " out of range");
     World w;
     w.name = std::move(in.name);
     w.geometry = Geometry::build(in.geometry, config, report);
@@ -26,6 +43,7 @@ World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* re
     w.sphere_material = std::move(in.sphere_material);
     w.cylinder_material = std::move(in.cylinder_material);
     w.box_material = std::move(in.box_material);
+    w.csg_material = std::move(in.csg_material);
     w.lights = std::move(in.lights);
     w.ambient_light = in.ambient_light;
     w.background = in.background;

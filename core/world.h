@@ -48,6 +48,9 @@ struct World {
     std::vector<Material> materials;
     /// Material of each primitive, by kind and input index (as Hit::kind and Hit::prim).
     std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
+    /// Materials of CSG leaf surfaces: a CSG hit reports kind csg and an index here (the leaves'
+    /// sources, csg::Tree::set_source; a mesh leaf one entry per triangle).
+    std::vector<int> csg_material;
     std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1}; ///< scales every material's ambient term
     Vec3 background{0, 0, 0};
@@ -55,6 +58,8 @@ struct World {
 
     int material_of(const Hit& h) const {
         switch (PrimKind(h.kind)) {
+        case PrimKind::csg:
+            return csg_material[std::size_t(h.prim)];
         case PrimKind::triangle:
             return triangle_material[std::size_t(h.prim)];
         case PrimKind::sphere:
@@ -73,6 +78,7 @@ struct WorldInput {
     std::string name;
     GeometryInput geometry;
     std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
+    std::vector<int> csg_material;
     std::vector<Material> materials;
     std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1};

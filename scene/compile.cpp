@@ -78,10 +78,52 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
             break;
         }
     }
-    for (const CsgTree& t : d.csg_trees)
-        once("csg", t.pos, "CSG trees are not rendered yet ('" + t.name + "' left out)");
+    // CSG trees: each one primitive; a leaf's hits take its operand's material (a mesh's per
+    // triangle), through the world's csg_material list.
+    for (const CsgTree& t : d.csg_trees) {
+        if (t.nodes.empty()) continue;
+        csg::Tree tree;
+        const auto build = [&](const auto& self, int index) -> std::int32_t {
+            const CsgNode& n = t.nodes[std::size_t(index)];
+            if (n.op != CsgOp::leaf) {
+                const std::int32_t a = self(self, n.left), b = self(self, n.right);
+                return n.op == CsgOp::unite      ? tree.unite(a, b)
+                       : n.op == CsgOp::subtract ? tree.subtract(a, b)
+                                                 : tree.intersect(a, b);
+            }
+            const std::int32_t base = std::int32_t(w.csg_material.size());
+            if (n.operand.kind == ShapeRef::Kind::shape) {
+                const Shape& s = d.shapes[n.operand.index];
+                std::int32_t leaf;
+                if (s.kind == ShapeKind::sphere)
+                    leaf = tree.sphere({s.object_to_world, s.radius});
+                else if (s.kind == ShapeKind::cylinder)
+                    leaf = tree.cylinder({s.object_to_world, s.radius, s.height});
+                else
+                    leaf = tree.box({s.object_to_world, s.size});
+                w.csg_material.push_back(material(s.part_materials[0]));
+                tree.set_source(leaf, PrimKind::csg, base);
+                return leaf;
+            }
+            const Mesh& m = d.meshes[n.operand.index];
+            std::vector<TriangleInput> tris;
+            for (std::size_t k = 0; k < m.triangles.size(); ++k) {
+                const auto& tri = m.triangles[k];
+                tris.push_back({m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]});
+                w.csg_material.push_back(
+                    material(k < m.triangle_materials.size() ? m.triangle_materials[k] : 0));
+            }
+            // A closed mesh is a solid; an open one a surface the other operand clips.
+            const std::int32_t leaf =
+                m.solid ? tree.mesh(std::move(tris)) : tree.surface(std::move(tris));
+            tree.set_source(leaf, PrimKind::csg, base);
+            return leaf;
+        };
+        tree.set_root(build(build, 0));
+        w.geometry.csg.push_back(std::move(tree));
+    }
     if (w.geometry.triangles.empty() && w.geometry.spheres.empty() &&
-        w.geometry.cylinders.empty() && w.geometry.boxes.empty())
+        w.geometry.cylinders.empty() && w.geometry.boxes.empty() && w.geometry.csg.empty())
         throw Error(d.source + ": nothing to render (no shapes or meshes outside CSG trees)");
 
     const AABB box = bounds(d);

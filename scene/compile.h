@@ -9,7 +9,8 @@ namespace pips::scene {
 
 /// Flattens the description into a World and builds its BVH. What the renderer cannot show yet
 /// is reported through `warn` (once per kind, at the first place it occurs) and approximated or
-/// left out: CSG trees (left out), texture maps (ignored). An area light is also two emissive
+/// left out: texture maps (ignored). CSG trees are one primitive each, a closed operand mesh
+/// (ShapeHints SOLID) a solid and an open one a surface. An area light is also two emissive
 /// triangles, so camera rays see it. Without a camera the view is
 /// Inventor's viewAll: along -z at the whole scene, 45 degrees high; without lights, a headlight
 /// at the camera (as Inventor's viewers add). Throws pips::Error for an empty scene (nothing to

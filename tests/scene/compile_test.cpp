@@ -1,9 +1,14 @@
 // scene/compile.h: a scene file's description becomes the World the renderer traces.
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "scene/compile.h"
+#include "scene/load.h"
 #include "tests/support/scene_text.h"
 
 #include "catch2/catch.hpp"
@@ -98,4 +103,30 @@ TEST_CASE("a scene without lights gets a headlight; an empty one is an error", "
     CHECK(error_of([] {
               scene::compile_scene(read_scene("Material {}\n"));
           }).find("nothing to render") != std::string::npos);
+}
+
+TEST_CASE("CSG trees are rendered, each leaf with its own material", "[scene][compile][csg]") {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(PIPS_TEST_TMP) / ("compile." + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::ofstream(dir / "die.iv") << "#Inventor V2.1 ascii\n"
+                                     "Material { diffuseColor 0.8 0.1 0.1 }\n"
+                                     "DEF body_useCSG Cube { }\n"
+                                     "Material { diffuseColor 0.95 0.95 0.95 }\n"
+                                     "Translation { translation 0 0 1 }\n"
+                                     "DEF pip_useCSG Sphere { radius 0.3 }\n";
+    std::ofstream(dir / "die.csg") << "die = - body_useCSG pip_useCSG\n";
+    const World w = scene::compile_scene(scene::load_scene(dir / "die.iv"));
+    CHECK(w.geometry.shape_count() == 0); // the operands are not shapes of their own
+    // Into the pip's hole: its floor is the sphere's surface 0.3 inside the face z = 1, white.
+    const Hit pip = w.geometry.intersect1(Ray{{0, 0, 5}, {0, 0, -1}, 0.0f, kInf});
+    REQUIRE(pip.prim >= 0);
+    CHECK(pip.t == Approx(4.3f));
+    CHECK(pip.ng.z > 0.99f); // out of the volume: toward the viewer
+    CHECK(w.materials[std::size_t(w.material_of(pip))].diffuse.x == Approx(0.95f));
+    // Beside the hole: the cube's face, red.
+    const Hit face = w.geometry.intersect1(Ray{{0.7f, 0, 5}, {0, 0, -1}, 0.0f, kInf});
+    REQUIRE(face.prim >= 0);
+    CHECK(face.t == Approx(4.0f));
+    CHECK(w.materials[std::size_t(w.material_of(face))].diffuse.x == Approx(0.8f));
 }
