@@ -190,6 +190,7 @@ std::int32_t Tree::add_op(Op op, std::int32_t a, std::int32_t b) {
     n.op = op;
     n.a = a;
     n.b = b;
+    n.depth = 1 + std::max(nodes_[std::size_t(a)].depth, nodes_[std::size_t(b)].depth);
     const AABB& ba = nodes_[std::size_t(a)].bounds;
     const AABB& bb = nodes_[std::size_t(b)].bounds;
     switch (op) {

@@ -41,6 +41,7 @@ struct Node {
     Op op = Op::leaf;
     std::int32_t a = -1, b = -1; ///< children; for a leaf, a is the leaf index
     AABB bounds;                 ///< union: merge; intersection: overlap; difference: a's
+    std::int32_t depth = 1;      ///< nodes on the longest path down to a leaf, this one included
 };
 
 /// A crossing of the ray's line with the surface of a leaf: its parameter, the normal there
@@ -93,6 +94,7 @@ public:
     const std::vector<Node>& nodes() const { return nodes_; }
     const std::vector<Leaf>& leaves() const { return leaves_; }
     AABB bounds() const { return nodes_.empty() ? AABB{} : nodes_[std::size_t(root())].bounds; }
+    std::int32_t depth() const { return nodes_.empty() ? 0 : nodes_[std::size_t(root())].depth; }
 
 private:
     std::int32_t add_leaf(Leaf leaf);

@@ -15,6 +15,9 @@ namespace pips::csg {
 
 /// Spans (and surface hits) per lane per node of the packet evaluator.
 inline constexpr int kSpanCapacity = 8;
+/// Trees deeper than this are traced one lane at a time by the scalar evaluator: the packet
+/// evaluator keeps two lists per level on the stack (about 9 KB per level at K = 16).
+inline constexpr int kMaxPacketDepth = 48;
 
 template <int K>
 struct CsgHitK {
@@ -163,7 +166,7 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
         overflow = overflow | (m & full);
         m = m & !full;
         const Vec3 ng = cross(t.v1 - t.v0, t.v2 - t.v0);
-        const F s = fma(F(ng.x), ray.dir.x, fma(F(ng.y), ray.dir.y, F(ng.z) * ray.dir.z));
+        const F s = dot(Vec3v<K>(ng), ray.dir); // as leaf_spans: dot(n, dir)
         vbool<K> placed = !m;
         for (int c = X - 1; c >= 0; --c) {
             const vbool<K> live = m & float_mask(I(c) <= count) & !placed;
@@ -348,7 +351,12 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     const vbool<K> live = active & packet::finite_rays<K>(ray);
     if (tree.nodes().empty() || none(live)) return h;
     packet::List<K, C> l;
-    packet::evaluate<K, C>(tree, tree.root(), ray, live, l);
+    if (tree.depth() > kMaxPacketDepth) {
+        packet::clear(l);
+        l.overflow = live;
+    } else {
+        packet::evaluate<K, C>(tree, tree.root(), ray, live, l);
+    }
     // First span boundary in (tmin, tmax], then surface hits: lower (leaf, prim) wins ties.
     I code(-1), prim(-1);
     vbool<K> found = h.hit;

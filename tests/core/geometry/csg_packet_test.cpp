@@ -229,3 +229,19 @@ TEMPLATE_LIST_TEST_CASE("csg packets: non-finite lanes and the card corner", "[g
     }
     CHECK(inside > 0);
 }
+
+TEMPLATE_LIST_TEST_CASE("csg packets: trees deeper than the packet limit run on the scalar path",
+                        "[geometry][csg]", PacketWidths) {
+    constexpr int K = TestType::value;
+    // A left-deep chain of 100 unions of small spheres along x: depth 100.
+    Tree tree;
+    std::int32_t node = tree.sphere({Affine::translate({0, 0, 0}), 0.3f});
+    for (int i = 1; i < 100; ++i)
+        node = tree.unite(node, tree.sphere({Affine::translate({float(i), 0, 0}), 0.3f}));
+    REQUIRE(tree.depth() == 100);
+    Ray rays[16];
+    for (int l = 0; l < 16; ++l)
+        rays[l] = {{float(l) * 6.0f, 0.05f * float(l % 4), 5}, {0, 0, -1}, 0, kInf};
+    CHECK(check_packet<K, kSpanCapacity>(tree, rays, (1u << K) - 1) == K);
+    CHECK(check_packet<K, kSpanCapacity>(tree, rays, 0x3u) == 2);
+}

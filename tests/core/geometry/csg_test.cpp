@@ -352,6 +352,7 @@ TEST_CASE("csg: a depth-30 tree of nested shells", "[geometry][csg]") {
         node = (r % 2 == 1) ? tree.subtract(node, s) : tree.unite(node, s);
     }
     REQUIRE(tree.nodes().size() == 59);
+    CHECK(tree.depth() == 30);
     const std::vector<CsgHit> all = all_hits(tree, Ray{{-100, 0, 0}, {1, 0, 0}, 0, kInf});
     REQUIRE(all.size() == 60);
     for (int i = 0; i < 30; ++i) {
