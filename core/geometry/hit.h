@@ -8,8 +8,9 @@
 namespace pips {
 
 /// The primitive kinds a BVH leaf can hold, one kind per leaf.
-/// csg is a BVH leaf of CSG trees (core/geometry/csg.h); hits never report it, they report the
-/// kind and index of the tree's leaf primitive that was hit (csg::Leaf::source_kind/prim).
+/// csg is a BVH leaf of CSG trees (core/geometry/csg.h); a hit on a tree reports the source the
+/// hit leaf was given (csg::Leaf::source_kind/prim): the scene sets it to csg and an index into
+/// World::csg_material.
 enum class PrimKind : std::int32_t { triangle = 0, sphere = 1, cylinder = 2, box = 3, csg = 4 };
 
 /// prim is the index of the primitive in its kind's input list (see Geometry); -1 for a miss.
