@@ -82,3 +82,20 @@ TEMPLATE_LIST_TEST_CASE("first_lanes and lane_index describe partial packets", "
     CHECK(first_lanes<1>(1));
     CHECK_FALSE(first_lanes<1>(0));
 }
+
+TEST_CASE("xsimd 8.1's AVX-512 mask ^ is an OR: kernels must not use ^ on masks", "[simd][mask]") {
+    // xsimd 8.1's avx512f bitwise_xor for batch_bool returns self.data | other.data. Pinned here
+    // so the day it is fixed this test says so; kernels write (a & !b) | (b & !a) instead.
+    const std::uint32_t a = 0x0101u, b = 0x0107u;
+    const auto x8 = lane_mask<8>(a & 0xffu) ^ lane_mask<8>(b & 0xffu);
+    CHECK(movemask(x8) == ((a ^ b) & 0xffu)); // AVX2: a true exclusive or
+    const auto safe8 = (lane_mask<8>(a) & !lane_mask<8>(b)) | (lane_mask<8>(b) & !lane_mask<8>(a));
+    CHECK(movemask(safe8) == ((a ^ b) & 0xffu));
+#if defined(__AVX512F__)
+    const auto x16 = lane_mask<16>(a) ^ lane_mask<16>(b);
+    CHECK(movemask(x16) == (a | b)); // the bug: an OR
+    const auto safe16 =
+        (lane_mask<16>(a) & !lane_mask<16>(b)) | (lane_mask<16>(b) & !lane_mask<16>(a));
+    CHECK(movemask(safe16) == (a ^ b));
+#endif
+}
