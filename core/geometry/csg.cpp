@@ -47,12 +47,6 @@ bool segment_meets(const AABB& b, const Ray& ray) {
     return t0 <= t1;
 }
 
-bool finite_ray(const Ray& r) {
-    const bool nonzero = r.dir.x != 0.0f || r.dir.y != 0.0f || r.dir.z != 0.0f;
-    return std::isfinite(r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin) &&
-           nonzero && !std::isnan(r.tmax);
-}
-
 bool apply(Op op, bool a, bool b) {
     switch (op) {
     case Op::unite:
@@ -338,14 +332,14 @@ CsgHit first_boundary(const Spans& s, float tmin, float tmax) {
 }
 
 CsgHit intersect1(const Tree& tree, const Ray& ray) {
-    if (tree.nodes().empty() || !finite_ray(ray)) return {};
+    if (tree.nodes().empty() || !finite_rays<1>(ray)) return {};
     CsgHit h = first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax);
     if (h.hit) h.at.n = normalize(h.at.n);
     return h;
 }
 
 bool occluded1(const Tree& tree, const Ray& ray) {
-    if (tree.nodes().empty() || !finite_ray(ray)) return false;
+    if (tree.nodes().empty() || !finite_rays<1>(ray)) return false;
     return first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax).hit;
 }
 

@@ -326,14 +326,6 @@ inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t pr
     return (code & 1) ? -n : n;
 }
 
-template <int K>
-vbool<K> finite_rays(const RayK<K>& r) {
-    const vfloat<K> sum = r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin;
-    const vbool<K> nonzero = (abs(r.dir.x) > vfloat<K>(0.0f)) | (abs(r.dir.y) > vfloat<K>(0.0f)) |
-                             (abs(r.dir.z) > vfloat<K>(0.0f));
-    return is_finite(sum) & nonzero & !is_nan(r.tmax);
-}
-
 } // namespace packet
 
 /// Closest hit of K rays; inactive lanes are misses. C is the per-lane capacity (small values
@@ -348,7 +340,7 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     h.t = F(kInf);
     h.n = {F(0.0f), F(0.0f), F(0.0f)};
     h.leaf = I(-1), h.prim = I(-1);
-    const vbool<K> live = active & packet::finite_rays<K>(ray);
+    const vbool<K> live = active & finite_rays<K>(ray);
     if (tree.nodes().empty() || none(live)) return h;
     packet::List<K, C> l;
     if (tree.depth() > kMaxPacketDepth) {

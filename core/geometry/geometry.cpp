@@ -89,14 +89,6 @@ template <int K>
     return near <= far * F(kSlabRobust);
 }
 
-template <int K>
-vbool<K> finite_rays(const RayK<K>& r) {
-    const vfloat<K> sum = r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin;
-    const vbool<K> nonzero = (abs(r.dir.x) > vfloat<K>(0.0f)) | (abs(r.dir.y) > vfloat<K>(0.0f)) |
-                             (abs(r.dir.z) > vfloat<K>(0.0f));
-    return is_finite(sum) & nonzero & !is_nan(r.tmax);
-}
-
 /// The object-space span of shape `i` of `kind` for K rays.
 template <int K>
 ShapeSpan<K> shape_span(const Data& d, PrimKind kind, std::size_t i, const RayK<K>& ray) {

@@ -6,6 +6,14 @@
 namespace pips {
 
 template <int K>
+struct RayK;
+
+/// Lanes whose ray can be traced: finite origin, direction and tmin, a tmax that is not NaN,
+/// and a non-zero direction. Kernels treat the others as misses.
+template <int K>
+vbool<K> finite_rays(const RayK<K>& r);
+
+template <int K>
 struct RayK {
     Vec3v<K> org;
     Vec3v<K> dir;
@@ -29,6 +37,14 @@ inline void split_rays(const RayK<K>& p, Ray out[K]) {
     store(c[6], p.tmin), store(c[7], p.tmax);
     for (int l = 0; l < K; ++l)
         out[l] = {{c[0][l], c[1][l], c[2][l]}, {c[3][l], c[4][l], c[5][l]}, c[6][l], c[7][l]};
+}
+
+template <int K>
+vbool<K> finite_rays(const RayK<K>& r) {
+    const vfloat<K> sum = r.org.x + r.org.y + r.org.z + r.dir.x + r.dir.y + r.dir.z + r.tmin;
+    const vbool<K> nonzero = (abs(r.dir.x) > vfloat<K>(0.0f)) | (abs(r.dir.y) > vfloat<K>(0.0f)) |
+                             (abs(r.dir.z) > vfloat<K>(0.0f));
+    return is_finite(sum) & nonzero & !is_nan(r.tmax);
 }
 
 } // namespace pips

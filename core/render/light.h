@@ -17,6 +17,17 @@ inline Ray shadow_ray(const Light& light, const Vec3& origin) {
     return {origin, light.position - origin, 0.0f, 1.0f};
 }
 
+/// Lambert plus Phong (exponent 128 x shininess, at least 1) of light `arriving` along the unit
+/// direction l at a point with unit normal n seen from the unit direction view; shadows aside.
+inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& view,
+                  const Vec3& arriving) {
+    Vec3 seen = m.diffuse * arriving * dot(n, l);
+    const float n_dot_h = dot(n, normalize(l + view));
+    if (max_component(m.specular) > 0.0f && n_dot_h > 0.0f)
+        seen += m.specular * arriving * std::pow(n_dot_h, std::max(1.0f, 128.0f * m.shininess));
+    return seen;
+}
+
 /// The point of an area light at (s, t) in [0, 1]^2.
 inline Vec3 area_point(const Light& light, float s, float t) {
     return light.position + light.edge_u * s + light.edge_v * t;

@@ -60,7 +60,6 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
         const AreaPoint& p = sc.area_points[a];
         const Light& light = world.lights[p.light];
         const Material& m = world.materials[p.material];
-        const float exponent = std::max(1.0f, 128.0f * m.shininess);
         const Vec3 front = cross(light.edge_u, light.edge_v);
         // Jitter from the point itself, so it does not depend on batches or threads.
         std::uint32_t bits[3];
@@ -77,11 +76,7 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
                 sc.area_rays_of[a] += 1;
                 // Behind the point's surface or the light's back: this ray sees nothing.
                 if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) continue;
-                const Vec3 l = normalize(to);
-                Vec3 seen = m.diffuse * light.intensity * dot(p.normal, l);
-                const float n_dot_h = dot(p.normal, normalize(l + p.view));
-                if (max_component(m.specular) > 0.0f && n_dot_h > 0.0f)
-                    seen += m.specular * light.intensity * std::pow(n_dot_h, exponent);
+                const Vec3 seen = phong(m, p.normal, normalize(to), p.view, light.intensity);
                 // Short of the light's own surface, which may be geometry too.
                 sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
                 sc.area_of.push_back(a);
@@ -179,8 +174,6 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             colour += w * m.emissive;
             const Vec3 wl = w * opaque; // the weight of the local terms
             colour += wl * (m.ambient * world.ambient_light);
-            const float exponent = std::max(1.0f, 128.0f * m.shininess);
-            const bool specular = max_component(m.specular) > 0.0f;
             for (std::size_t j = 0; j < lights; ++j) {
                 const Light& light = world.lights[j];
                 if (light.kind == Light::Kind::area) {
@@ -193,10 +186,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 const Vec3 l = normalize(to_light.dir);
                 const Vec3 arriving = light_arriving(light, l);
                 if (max_component(arriving) <= 0.0f) continue;
-                Vec3 seen = m.diffuse * arriving * dot(nrm, l);
-                const float n_dot_h = dot(nrm, normalize(l + view));
-                if (specular && n_dot_h > 0.0f)
-                    seen += m.specular * arriving * std::pow(n_dot_h, exponent);
+                const Vec3 seen = phong(m, nrm, l, view, arriving);
                 if (opaque > 0.0f) scratch.shadow[j].push(to_light, wave.owner[i], wl * seen);
             }
             if (depth >= max_depth) continue;

@@ -34,8 +34,6 @@ Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int d
     const Vec3 origin = offset_ray_origin<1>(p, n);
     const Vec3 view = normalize(-ray.dir);
     Vec3 colour = m.emissive + m.ambient * world.ambient_light;
-    const float exponent = std::max(1.0f, 128.0f * m.shininess);
-    const bool specular = max_component(m.specular) > 0.0f;
     for (const Light& light : world.lights) {
         const Ray to_light = shadow_ray(light, origin);
         if (dot(n, to_light.dir) <= 0.0f) continue;
@@ -44,10 +42,7 @@ Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int d
         if (max_component(arriving) <= 0.0f) continue;
         ++counters.shadow;
         if (world.geometry.occluded1(to_light)) continue;
-        colour += m.diffuse * arriving * dot(n, l);
-        const float n_dot_h = dot(n, normalize(l + view));
-        if (specular && n_dot_h > 0.0f)
-            colour += m.specular * arriving * std::pow(n_dot_h, exponent);
+        colour += phong(m, n, l, view, arriving);
     }
     if (depth < max_depth && max_component(m.specular) > 1.0f / 256.0f) {
         const Vec3 d = ray.dir - n * (2.0f * dot(ray.dir, n));

@@ -205,7 +205,7 @@ TEST_CASE("materials: values, checks, sharing", "[iv][convert]") {
     CHECK(m.shininess == 0.7f);
     CHECK(m.transparency == 0.25f);
     CHECK(m.index_of_refraction == 1.5f); // glass, unless a flag says otherwise
-    CHECK(m.reflectivity.x == 0.5f); // the specular colour
+    CHECK(m.reflectivity.x == 0.5f);      // the specular colour
     CHECK(d.shapes[1].part_materials[0] == 0);
     const Material& glass = d.materials[d.shapes[2].part_materials[0]];
     CHECK(glass.name == "glass_ior1p5_refl0p3");
