@@ -17,6 +17,46 @@ const std::vector<std::string>& render_aov_names() {
     return names;
 }
 
+void add_centre_aovs(const World& world, Image& image, bool want_depth, bool want_normal,
+                     bool want_albedo, bool want_cost) {
+    if (!(want_depth || want_normal || want_albedo || want_cost)) return;
+    const int w = image.width, h = image.height;
+    float* depth = want_depth ? image.add_channel("depth").data() : nullptr;
+    float* normal[3] = {nullptr, nullptr, nullptr};
+    if (want_normal) {
+        normal[0] = image.add_channel("normal.X").data();
+        normal[1] = image.add_channel("normal.Y").data();
+        normal[2] = image.add_channel("normal.Z").data();
+    }
+    float* albedo[3] = {nullptr, nullptr, nullptr};
+    if (want_albedo) {
+        albedo[0] = image.add_channel("albedo.R").data();
+        albedo[1] = image.add_channel("albedo.G").data();
+        albedo[2] = image.add_channel("albedo.B").data();
+    }
+    float* cost = want_cost ? image.add_channel("cost").data() : nullptr;
+    tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x) {
+            const Ray centre = camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
+            const Hit hit = world.geometry.intersect1(centre);
+            const bool found = hit.prim >= 0;
+            const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
+            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+            if (depth) depth[i] = found ? hit.t : kInf;
+            for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
+            if (albedo[0]) {
+                const Vec3 a = found ? world.materials[std::size_t(world.material_of(hit))].diffuse
+                                     : Vec3{0, 0, 0};
+                for (int k = 0; k < 3; ++k) albedo[k][i] = a[k];
+            }
+            if (cost) {
+                const bvh::TraversalStats t = world.geometry.count1(centre);
+                cost[i] = float(t.node_visits + t.prim_tests);
+            }
+        }
+    });
+}
+
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,
              const LevelImage& on_level, const SampleProgress& progress) {
     check_adaptive_settings(settings.sampling);
@@ -62,45 +102,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         std::vector<float>& spp = image.add_channel("spp");
         for (std::size_t i = 0; i < pixels; ++i) spp[i] = float(result.samples_in_pixel[i]);
     }
-    if (want_depth || want_normal || want_albedo || want_cost) {
-        // From the ray through each pixel's centre.
-        float* depth = want_depth ? image.add_channel("depth").data() : nullptr;
-        float* normal[3] = {nullptr, nullptr, nullptr};
-        if (want_normal) {
-            normal[0] = image.add_channel("normal.X").data();
-            normal[1] = image.add_channel("normal.Y").data();
-            normal[2] = image.add_channel("normal.Z").data();
-        }
-        float* albedo[3] = {nullptr, nullptr, nullptr};
-        if (want_albedo) {
-            albedo[0] = image.add_channel("albedo.R").data();
-            albedo[1] = image.add_channel("albedo.G").data();
-            albedo[2] = image.add_channel("albedo.B").data();
-        }
-        float* cost = want_cost ? image.add_channel("cost").data() : nullptr;
-        tbb::parallel_for(0, h, [&](int y) {
-            for (int x = 0; x < w; ++x) {
-                const Ray centre =
-                    camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
-                const Hit hit = world.geometry.intersect1(centre);
-                const bool found = hit.prim >= 0;
-                const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
-                const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-                if (depth) depth[i] = found ? hit.t : kInf;
-                for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
-                if (albedo[0]) {
-                    const Vec3 a =
-                        found ? world.materials[std::size_t(world.material_of(hit))].diffuse
-                              : Vec3{0, 0, 0};
-                    for (int k = 0; k < 3; ++k) albedo[k][i] = a[k];
-                }
-                if (cost) {
-                    const bvh::TraversalStats t = world.geometry.count1(centre);
-                    cost[i] = float(t.node_visits + t.prim_tests);
-                }
-            }
-        });
-    }
+    add_centre_aovs(world, image, want_depth, want_normal, want_albedo, want_cost);
     if (report) {
         report->camera_rays = result.samples;
         report->shadow_rays = shadow;

@@ -45,6 +45,11 @@ struct RenderReport {
 /// The AOV names render accepts.
 const std::vector<std::string>& render_aov_names();
 
+/// Adds the AOVs traced from each pixel's centre ray to `image` (its size gives the rays), in
+/// this order: "depth", "normal.X/Y/Z", "albedo.R/G/B", "cost" (see RenderSettings::aovs).
+void add_centre_aovs(const World& world, Image& image, bool depth, bool normal, bool albedo,
+                     bool cost);
+
 /// Renders the world; on_level sees the image after each refinement level (progressive
 /// preview). The image is the same, bit for bit, for any thread count. Throws pips::Error for
 /// bad settings (before any work) or an unknown AOV.

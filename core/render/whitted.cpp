@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/math/offset.h"
 #include "core/render/light.h"
+#include "core/render/render.h"
 
 namespace pips {
 
@@ -84,13 +85,6 @@ Image render_whitted(const World& world, const WhittedSettings& settings, Render
     const int w = settings.width, h = settings.height;
     const int n = std::max(1, settings.samples_per_side);
     Image image(w, h);
-    float* depth = want_depth ? image.add_channel("depth").data() : nullptr;
-    float* normal[3] = {nullptr, nullptr, nullptr};
-    if (want_normal) {
-        normal[0] = image.add_channel("normal.X").data();
-        normal[1] = image.add_channel("normal.Y").data();
-        normal[2] = image.add_channel("normal.Z").data();
-    }
     std::atomic<std::uint64_t> shadow_rays{0}, reflection_rays{0};
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, kTile, 0, w, kTile),
@@ -110,24 +104,13 @@ Image render_whitted(const World& world, const WhittedSettings& settings, Render
                     float* out = image.pixel(x, y);
                     const float scale = 1.0f / float(n * n);
                     out[0] = sum.x * scale, out[1] = sum.y * scale, out[2] = sum.z * scale;
-                    if (depth || normal[0]) {
-                        const Ray centre =
-                            camera_rays<1>(world.camera, w, h, float(x) + 0.5f, float(y) + 0.5f);
-                        const Hit hit = world.geometry.intersect1(centre);
-                        const bool found = hit.prim >= 0;
-                        const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
-                        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-                        // Camera rays have a unit forward component: t is the view-axis depth.
-                        if (depth) depth[i] = found ? hit.t : kInf;
-                        for (int k = 0; k < 3 && normal[0]; ++k)
-                            normal[k][i] = found ? ng[k] : 0.0f;
-                    }
                 }
             }
             shadow_rays += counters.shadow;
             reflection_rays += counters.reflection;
         },
         tbb::simple_partitioner());
+    add_centre_aovs(world, image, want_depth, want_normal, false, false);
     if (stats) {
         stats->camera_rays = std::uint64_t(w) * std::uint64_t(h) * std::uint64_t(n * n);
         stats->shadow_rays = shadow_rays;
