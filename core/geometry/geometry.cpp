@@ -353,11 +353,12 @@ void finish_hit(const Data& d, Hit& h) {
 
 /// K rays against the primitives of a leaf; `live` are the lanes that may reach it. Closest hit:
 /// tmax and hit shrink per lane. Any hit: occluded lanes join `occluded` and leave `active`;
-/// returns true when no active lane is left.
+/// returns true when no active lane is left. Closest hit: returns whether some lane hit.
 template <int K, bool kAny>
 bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, const RayK<K>& rays,
                  TriangleRay<K>& tri, vbool<K> live, vbool<K>& active, vfloat<K>& tmax,
                  HitK<K>& hit, vbool<K>& occluded) {
+    bool shrank = false;
     using F = vfloat<K>;
     // With one permutation for all lanes (coherent packets), the coordinate arrays are picked
     // once for the leaf, in local pointers the compiler keeps in registers.
@@ -428,12 +429,13 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
             if (none(active)) return true;
         } else {
             tmax = select(got, t, tmax);
+            shrank = true;
             hit.t = select(got, t, hit.t);
             hit.prim = select(got, vint<K>(std::int32_t(i)), hit.prim);
             hit.kind = select(got, vint<K>(std::int32_t(kind)), hit.kind);
         }
     }
-    return false;
+    return shrank;
 }
 
 /// A coherent packet through the binary tree, every active lane tested at every node
@@ -469,7 +471,8 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
         }
         PIPS_STAT(stats, prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
         if (leaf_packet<K, kAny>(d, n.first, n.count(), n.kind(), rays, tri, m, active, tmax, hit,
-                                 occluded))
+                                 occluded) &&
+            kAny)
             return;
     }
 }
@@ -534,9 +537,13 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
             PIPS_STAT(stats, active_lanes, std::uint64_t(pips::count(live)));
             PIPS_STAT(stats, prim_tests, std::uint64_t(count) * std::uint64_t(pips::count(live)));
             if (leaf_packet<K, kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), rays, tri,
-                                     live, active, tmax, hit, occluded))
-                return;
-            if constexpr (!kAny) far_bound = reduce_max(select(active, tmax, ninf));
+                                     live, active, tmax, hit, occluded)) {
+                // Any hit: no lane left. Closest hit: the bound tightens only after a hit.
+                if constexpr (kAny)
+                    return;
+                else
+                    far_bound = reduce_max(select(active, tmax, ninf));
+            }
             continue;
         }
         const bvh::WideNode& n = d.wide[e.child];
