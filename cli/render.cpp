@@ -52,6 +52,7 @@ struct RenderOptions {
     std::string reference;
     bool list = false;
     bool quiet = false;
+    std::string missing_textures = "error";
 };
 
 /// Progress on stderr while rendering, when it is a terminal: at most ten updates a second of
@@ -170,8 +171,11 @@ int run_render(RenderOptions o) {
     const auto warn = [](const scene::Warning& w) {
         std::cerr << scene::format_warning(w) << "\n";
     };
-    const World world = is_file ? scene::compile_scene(scene::load_scene(name, {}, warn), warn)
-                                : scene::builtin_scene(name);
+    scene::CompileOptions compile;
+    compile.missing_textures_warn = o.missing_textures == "warn";
+    const World world =
+        is_file ? scene::compile_scene(scene::load_scene(name, {}, warn), warn, nullptr, compile)
+                : scene::builtin_scene(name);
 
     std::unique_ptr<tbb::global_control> limit;
     if (o.threads > 0)
@@ -325,6 +329,11 @@ Run add_render(CLI::App& app) {
                     "Extra EXR channel: spp, depth, normal, albedo, cost (repeatable; spp and "
                     "cost also as heat maps STEM.spp.png, STEM.cost.png)")
         ->check(CLI::IsMember(render_aov_names()));
+    cmd->add_option("--missing-textures", o->missing_textures,
+                    "A texture file that cannot be read: error (exit 1) or warn (render without "
+                    "that map)")
+        ->check(CLI::IsMember({"error", "warn"}))
+        ->capture_default_str();
     cmd->add_flag("--list", o->list, "List the built-in scenes and exit");
     cmd->add_flag("-q,--quiet", o->quiet, "No statistics line on stderr");
     return [o] { return run_render(*o); };

@@ -35,6 +35,40 @@ World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* re
         if (m < 0 || std::size_t(m) >= in.materials.size())
             throw Error(std::string("scene '") + in.name + "': CSG material index " +
                         std::to_string(m) + " out of range");
+    if (!in.material_maps.empty() && in.material_maps.size() != in.materials.size())
+        throw Error(std::string("scene '") + in.name +
+                    "': " + std::to_string(in.material_maps.size()) + " material map sets for " +
+                    std::to_string(in.materials.size()) + " materials");
+    const SurfaceAttributes& sa = in.surfaces;
+    if (!sa.triangles.empty() && sa.triangles.size() != in.geometry.triangles.size())
+        throw Error(std::string("scene '") + in.name + "': shading attributes for " +
+                    std::to_string(sa.triangles.size()) + " of " +
+                    std::to_string(in.geometry.triangles.size()) + " triangles");
+    if (!sa.csg.empty() && sa.csg.size() != in.csg_material.size())
+        throw Error(std::string("scene '") + in.name + "': shading attributes for " +
+                    std::to_string(sa.csg.size()) + " of " +
+                    std::to_string(in.csg_material.size()) + " CSG surfaces");
+    for (const CsgSurface& c : sa.csg)
+        if (c.index >= (c.triangle ? sa.csg_triangles.size() : sa.csg_shapes.size()))
+            throw Error(std::string("scene '") + in.name + "': CSG surface index out of range");
+    // Default texture coordinates of analytic shapes need only their placement.
+    const auto frames = [](std::vector<ShapeShading>& out, const auto& shapes,
+                           ShapeShading::Kind kind) {
+        if (!out.empty()) return;
+        for (const auto& s : shapes) {
+            ShapeShading sh;
+            sh.kind = kind;
+            sh.to_world = s.object_to_world;
+            sh.to_object = s.object_to_world.inverse();
+            if constexpr (requires { s.radius; }) sh.radius = s.radius;
+            if constexpr (requires { s.height; }) sh.height = s.height;
+            if constexpr (requires { s.size; }) sh.size = s.size;
+            out.push_back(sh);
+        }
+    };
+    frames(in.surfaces.spheres, in.geometry.spheres, ShapeShading::Kind::sphere);
+    frames(in.surfaces.cylinders, in.geometry.cylinders, ShapeShading::Kind::cylinder);
+    frames(in.surfaces.boxes, in.geometry.boxes, ShapeShading::Kind::box);
     World w;
     w.name = std::move(in.name);
     w.geometry = Geometry::build(in.geometry, config, report);
@@ -44,6 +78,8 @@ World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* re
     w.cylinder_material = std::move(in.cylinder_material);
     w.box_material = std::move(in.box_material);
     w.csg_material = std::move(in.csg_material);
+    w.material_maps = std::move(in.material_maps);
+    w.surfaces = std::move(in.surfaces);
     w.lights = std::move(in.lights);
     w.ambient_light = in.ambient_light;
     w.background = in.background;

@@ -8,23 +8,11 @@
 
 #include "core/geometry/geometry.h"
 #include "core/render/camera.h"
+#include "core/shading/material.h"
+#include "core/shading/material_maps.h"
+#include "core/shading/surface.h"
 
 namespace pips {
-
-/// Inventor's Material fields that the renderer shades with (defaults are Inventor's).
-struct Material {
-    Vec3 ambient{0.2f, 0.2f, 0.2f};
-    Vec3 diffuse{0.8f, 0.8f, 0.8f};
-    Vec3 specular{0, 0, 0}; ///< also weights the mirror reflection, as in the seed tracer
-    Vec3 emissive{0, 0, 0};
-    float shininess = 0.2f;    ///< Inventor's 0..1; the Phong exponent is 128 * shininess
-    float transparency = 0.0f; ///< 0 opaque .. 1 clear: the refracted ray's weight
-    float ior = 1.5f;          ///< index of refraction of the solid's inside
-    /// The mirror ray's weight when it is not the specular colour (the reflN name flag).
-    std::optional<Vec3> reflectivity;
-
-    Vec3 mirror_weight() const { return reflectivity ? *reflectivity : specular; }
-};
 
 /// Inventor's PointLight, DirectionalLight and SpotLight, with hard shadows (core/render/light.h
 /// has what each sends toward a point).
@@ -51,10 +39,19 @@ struct World {
     /// Materials of CSG leaf surfaces: a CSG hit reports kind csg and an index here (the leaves'
     /// sources, csg::Tree::set_source; a mesh leaf one entry per triangle).
     std::vector<int> csg_material;
+    /// The texture maps of each material (index as materials); empty when no material has any.
+    std::vector<MaterialMaps> material_maps;
+    /// Smooth normals and texture coordinates (core/shading/surface.h).
+    SurfaceAttributes surfaces;
     std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1}; ///< scales every material's ambient term
     Vec3 background{0, 0, 0};
     Camera camera;
+
+    /// Whether material m has any texture map.
+    bool mapped(int m) const {
+        return !material_maps.empty() && material_maps[std::size_t(m)].any();
+    }
 
     int material_of(const Hit& h) const {
         switch (PrimKind(h.kind)) {
@@ -80,6 +77,10 @@ struct WorldInput {
     std::vector<int> triangle_material, sphere_material, cylinder_material, box_material;
     std::vector<int> csg_material;
     std::vector<Material> materials;
+    std::vector<MaterialMaps> material_maps; ///< empty, or one per material
+    /// Empty lists: flat normals; sphere, cylinder and box lists are made from the geometry
+    /// (untransformed texture coordinates) when left empty.
+    SurfaceAttributes surfaces;
     std::vector<Light> lights;
     Vec3 ambient_light{1, 1, 1};
     Vec3 background{0, 0, 0};

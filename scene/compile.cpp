@@ -1,9 +1,12 @@
 #include "scene/compile.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
 #include "core/error.h"
+#include "core/shading/texture_cache.h"
+#include "scene/name_flags.h"
 
 namespace pips::scene {
 
@@ -24,28 +27,92 @@ private:
     std::set<std::string> seen_;
 };
 
+/// Texture kind of each map slot: colours decode sRGB, scalar maps read linear.
+TextureKind slot_kind(int slot) {
+    return MapSlot(slot) <= MapSlot::specular ? TextureKind::colour : TextureKind::scalar;
+}
+
+TextureWrap wrap_of(Wrap w) {
+    return w == Wrap::clamp ? TextureWrap::clamp : TextureWrap::repeat;
+}
+
+/// The shading attributes of triangle k of a mesh: its vertex normals and texture coordinates
+/// where the mesh has them.
+TriangleShading mesh_shading(const Mesh& m, std::size_t k) {
+    const auto& tri = m.triangles[k];
+    const Vec3 zero{0, 0, 0};
+    Vec3 n[3] = {zero, zero, zero};
+    if (k < m.normal_indices.size())
+        for (int c = 0; c < 3; ++c) n[c] = m.normals[m.normal_indices[k][std::size_t(c)]];
+    Vec2 st[3] = {};
+    if (k < m.texcoord_indices.size())
+        for (int c = 0; c < 3; ++c) st[c] = m.texcoords[m.texcoord_indices[k][std::size_t(c)]];
+    return triangle_shading(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]], n[0],
+                            n[1], n[2], st[0].x, st[0].y, st[1].x, st[1].y, st[2].x, st[2].y);
+}
+
+ShapeShading shape_shading(const Shape& s) {
+    ShapeShading sh;
+    sh.kind = s.kind == ShapeKind::sphere     ? ShapeShading::Kind::sphere
+              : s.kind == ShapeKind::cylinder ? ShapeShading::Kind::cylinder
+                                              : ShapeShading::Kind::box;
+    sh.to_world = s.object_to_world;
+    sh.to_object = s.object_to_world.inverse();
+    sh.radius = s.radius, sh.height = s.height, sh.size = s.size;
+    sh.uv = {s.uv.a, s.uv.b, s.uv.c, s.uv.d, s.uv.e, s.uv.f};
+    return sh;
+}
+
 } // namespace
 
-World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildReport* report) {
+World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildReport* report,
+                    const CompileOptions& options) {
     OnceWarner once(warn, d.source);
     WorldInput w;
     w.name = d.source;
+    TextureCache own_cache;
+    TextureCache& cache = options.textures ? *options.textures : own_cache;
+    bool any_map = false;
     for (const scene::Material& m : d.materials) {
         pips::Material out;
         out.ambient = m.ambient, out.diffuse = m.diffuse, out.specular = m.specular;
         out.emissive = m.emissive, out.shininess = m.shininess;
         out.transparency = m.transparency, out.ior = m.index_of_refraction;
-        out.reflectivity = m.reflectivity;
+        // Only a reflN flag parts the mirror weight from the specular colour (which a spectex
+        // map may change).
+        if (m.reflectivity.x != m.specular.x || m.reflectivity.y != m.specular.y ||
+            m.reflectivity.z != m.specular.z)
+            out.reflectivity = m.reflectivity;
         w.materials.push_back(out);
 
-        for (const TextureMap& map : m.maps)
-            if (!map.path.empty())
-                once("texture", {},
-                     "texture maps are not rendered yet ('" + map.path + "' of '" + m.name +
-                         "' ignored)");
+        MaterialMaps maps;
+        maps.bump_scale = m.bump_scale;
+        for (int slot = 0; slot < kMapSlots; ++slot) {
+            const TextureMap& map = m.maps[std::size_t(slot)];
+            if (map.path.empty()) continue;
+            MaterialMap& mm = maps.slots[std::size_t(slot)];
+            try {
+                mm.texture = cache.get(map.path, slot_kind(slot));
+            } catch (const Error& e) {
+                const std::string what =
+                    std::string(map_flag(MapSlot(slot))) + " of '" + m.name + "': " + e.what();
+                if (!options.missing_textures_warn) throw Error(d.source + ": texture map " + what);
+                if (warn) warn({d.source, {}, "texture map left out: " + what});
+                continue;
+            }
+            mm.modulate = map.mode == MapMode::modulate;
+            mm.wrap = {wrap_of(map.wrap_s), wrap_of(map.wrap_t)};
+            any_map = true;
+        }
+        w.material_maps.push_back(std::move(maps));
     }
+    if (!any_map) w.material_maps.clear();
     if (w.materials.empty()) w.materials.push_back({});
     const auto material = [&](std::uint32_t i) { return i < w.materials.size() ? int(i) : 0; };
+    // Per-triangle attributes only when some mesh has normals or texture coordinates.
+    const bool smooth_or_mapped = std::any_of(d.meshes.begin(), d.meshes.end(), [](const Mesh& m) {
+        return !m.csg_operand && (!m.normal_indices.empty() || !m.texcoord_indices.empty());
+    });
     for (const Mesh& mesh : d.meshes) {
         if (mesh.csg_operand) continue;
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -54,6 +121,7 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
                 {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]});
             w.triangle_material.push_back(
                 material(t < mesh.triangle_materials.size() ? mesh.triangle_materials[t] : 0));
+            if (smooth_or_mapped) w.surfaces.triangles.push_back(mesh_shading(mesh, t));
         }
     }
     for (const Shape& s : d.shapes) {
@@ -63,10 +131,12 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         case ShapeKind::sphere:
             w.geometry.spheres.push_back({s.object_to_world, s.radius});
             w.sphere_material.push_back(m);
+            w.surfaces.spheres.push_back(shape_shading(s));
             break;
         case ShapeKind::cylinder:
             w.geometry.cylinders.push_back({s.object_to_world, s.radius, s.height});
             w.cylinder_material.push_back(m);
+            w.surfaces.cylinders.push_back(shape_shading(s));
             if (s.cylinder_parts != kCylinderAll)
                 once("parts", s.pos,
                      "cylinder parts are not rendered separately yet ('" + s.name +
@@ -75,6 +145,7 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         case ShapeKind::cube:
             w.geometry.boxes.push_back({s.object_to_world, s.size});
             w.box_material.push_back(m);
+            w.surfaces.boxes.push_back(shape_shading(s));
             break;
         }
     }
@@ -102,6 +173,8 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
                 else
                     leaf = tree.box({s.object_to_world, s.size});
                 w.csg_material.push_back(material(s.part_materials[0]));
+                w.surfaces.csg.push_back({false, std::uint32_t(w.surfaces.csg_shapes.size())});
+                w.surfaces.csg_shapes.push_back(shape_shading(s));
                 tree.set_source(leaf, PrimKind::csg, base);
                 return leaf;
             }
@@ -112,6 +185,9 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
                 tris.push_back({m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]]});
                 w.csg_material.push_back(
                     material(k < m.triangle_materials.size() ? m.triangle_materials[k] : 0));
+                w.surfaces.csg.push_back({true, std::uint32_t(w.surfaces.csg_triangles.size())});
+                w.surfaces.csg_triangles.push_back(
+                    {tris.back().v0, tris.back().v1, tris.back().v2, mesh_shading(m, k)});
             }
             // A closed mesh is a solid; an open one a surface the other operand clips.
             const std::int32_t leaf =
@@ -160,6 +236,9 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
             w.geometry.triangles.push_back({a, c, e});
             w.triangle_material.push_back(int(w.materials.size() - 1));
             w.triangle_material.push_back(int(w.materials.size() - 1));
+            if (!w.material_maps.empty()) w.material_maps.emplace_back();
+            if (!w.surfaces.triangles.empty())
+                w.surfaces.triangles.resize(w.surfaces.triangles.size() + 2);
             break;
         }
         }

@@ -76,6 +76,8 @@ struct Material {
     /// Weight of the mirror ray: the specular colour, as in the seed tracer, unless the name
     /// flag reflN sets a grey value.
     Vec3 reflectivity{0, 0, 0};
+    /// World units of displacement for bump height 1 (name flag bumpscaleN).
+    float bump_scale = 0.01f;
     std::array<TextureMap, kMapSlots> maps;
 
     const TextureMap& map(MapSlot s) const { return maps[std::size_t(s)]; }

@@ -358,6 +358,7 @@ private:
         m.reflectivity = m.specular;
         if (flags) {
             if (flags->ior) m.index_of_refraction = *flags->ior;
+            if (flags->bump_scale) m.bump_scale = *flags->bump_scale;
             if (flags->reflectivity)
                 m.reflectivity = {*flags->reflectivity, *flags->reflectivity, *flags->reflectivity};
             for (int slot = 0; slot < kMapSlots; ++slot) {

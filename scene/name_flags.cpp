@@ -15,7 +15,7 @@ constexpr std::string_view kMapFlags[kMapSlots] = {"difftex",  "ambtex",   "spec
 constexpr std::string_view kAllFlags[] = {
     "difftex",     "ambtex",     "spectex",     "transmap",     "shinymap",     "bumpmap",
     "difftexmode", "ambtexmode", "spectexmode", "transmapmode", "shinymapmode", "bumpmapmode",
-    "useCSG",      "arealight",  "ior",         "refl"};
+    "useCSG",      "arealight",  "ior",         "refl",         "bumpscale"};
 
 struct ValueFlag {
     std::string_view prefix;
@@ -24,6 +24,7 @@ struct ValueFlag {
 };
 constexpr ValueFlag kIor{"ior", 1.0f, 10.0f, "index of refraction"};
 constexpr ValueFlag kRefl{"refl", 0.0f, 1.0f, "reflectivity"};
+constexpr ValueFlag kBumpScale{"bumpscale", 0.0f, 100.0f, "bump scale"};
 
 bool starts_with_ci(std::string_view word, std::string_view prefix) {
     return word.size() >= prefix.size() && iequals(word.substr(0, prefix.size()), prefix);
@@ -110,7 +111,7 @@ NameFlags parse_name_flags(std::string_view def_name,
             if (note("arealight")) flags.area_light = true;
             return true;
         }
-        for (const ValueFlag* vf : {&kIor, &kRefl}) {
+        for (const ValueFlag* vf : {&kBumpScale, &kIor, &kRefl}) {
             if (!starts_with_ci(word, vf->prefix)) continue;
             const std::string_view rest = word.substr(vf->prefix.size());
             // "reflective" or "iorn" are not value flags with a bad number; leave them to the
@@ -123,7 +124,10 @@ NameFlags parse_name_flags(std::string_view def_name,
                          ": expected " + std::string(vf->prefix) +
                          " and a number written with 'p' for the point, "
                          "e.g. " +
-                         std::string(vf->prefix) + (vf == &kIor ? "1p5" : "0p8"));
+                         std::string(vf->prefix) +
+                         (vf == &kIor    ? "1p5"
+                          : vf == &kRefl ? "0p8"
+                                         : "0p02"));
                 return true;
             }
             if (!(*v >= vf->lo && *v <= vf->hi)) {
@@ -133,7 +137,10 @@ NameFlags parse_name_flags(std::string_view def_name,
                          std::to_string(int(vf->hi)) + "]; the flag is ignored");
                 return true;
             }
-            if (note(std::string(vf->prefix))) (vf == &kIor ? flags.ior : flags.reflectivity) = *v;
+            if (note(std::string(vf->prefix)))
+                (vf == &kIor    ? flags.ior
+                 : vf == &kRefl ? flags.reflectivity
+                                : flags.bump_scale) = *v;
             return true;
         }
         return false;

@@ -23,6 +23,7 @@ struct NameFlags {
     bool area_light = false;   ///< arealight: a 4-vertex face that becomes an area light
     std::optional<float> ior;  ///< iorN: index of refraction
     std::optional<float> reflectivity; ///< reflN: grey mirror weight instead of the specular colour
+    std::optional<float> bump_scale;   ///< bumpscaleN: world units of bump height 1
     std::vector<std::string> found;    ///< canonical names of the flags read, in order, once each
 
     bool empty() const { return found.empty(); }
@@ -39,7 +40,7 @@ NameFlags parse_name_flags(std::string_view def_name,
                            const std::function<void(const std::string&)>& warn);
 
 /// The flag words, canonical spelling: the six maps, their ...mode variants, useCSG, arealight.
-/// The value flags ior and refl (followed by a number) come last.
+/// The value flags ior, refl and bumpscale (followed by a number) come last.
 std::span<const std::string_view> flag_words();
 
 /// The map flag of a slot ("difftex") and its mode variant ("difftexmode").

@@ -8,7 +8,9 @@
 
 #include "core/error.h"
 #include "core/render/camera.h"
+#include "core/shading/shading_point.h"
 #include "core/render/wavefront.h"
+#include "core/shading/shading_point.h"
 
 namespace pips {
 
@@ -45,7 +47,7 @@ void add_centre_aovs(const World& world, Image& image, bool want_depth, bool wan
             if (depth) depth[i] = found ? hit.t : kInf;
             for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
             if (albedo[0]) {
-                const Vec3 a = found ? world.materials[std::size_t(world.material_of(hit))].diffuse
+                const Vec3 a = found ? shading_point(world, hit, centre.at(hit.t)).material.diffuse
                                      : Vec3{0, 0, 0};
                 for (int k = 0; k < 3; ++k) albedo[k][i] = a[k];
             }

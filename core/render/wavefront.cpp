@@ -33,7 +33,8 @@ struct Wave {
 /// A shading point waiting for an area light's shadow rays.
 struct AreaPoint {
     Vec3 origin, normal, view, weight;
-    std::uint32_t light, owner, material;
+    std::uint32_t light, owner;
+    const Material* material; ///< the hit's material, maps applied (alive for the wave)
 };
 
 struct Scratch {
@@ -48,6 +49,11 @@ struct Scratch {
     Wave through;             ///< shadow rays going on past transparent surfaces
     HitStream hits;
     std::vector<std::uint8_t> blocked;
+    /// Per ray of the current wave: its material (maps applied) and shading normal.
+    std::vector<const Material*> material;
+    std::vector<Vec3> normal;
+    MapBatch mapped;                      ///< the wave's hits on mapped materials
+    std::vector<std::uint32_t> mapped_of; ///< the wave ray of each mapped entry
 };
 
 } // namespace
@@ -59,7 +65,7 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
     for (const std::uint32_t a : points) {
         const AreaPoint& p = sc.area_points[a];
         const Light& light = world.lights[p.light];
-        const Material& m = world.materials[p.material];
+        const Material& m = *p.material;
         const Vec3 front = cross(light.edge_u, light.edge_v);
         // Jitter from the point itself, so it does not depend on batches or threads.
         std::uint32_t bits[3];
@@ -129,6 +135,34 @@ void shade_area_lights(const World& world, const WaveSettings& settings, Scratch
     }
 }
 
+/// The material and shading normal of every hit of a wave: smooth normals one ray at a time,
+/// then the texture maps of all mapped hits together, W lanes per gather.
+void surfaces(const World& world, const RayStream& rays, const HitStream& hits, Scratch& sc) {
+    const std::size_t n = rays.size();
+    sc.material.assign(n, nullptr);
+    sc.normal.resize(n);
+    sc.mapped.clear(), sc.mapped_of.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (hits.prim[i] < 0) continue;
+        Hit hit;
+        hit.t = hits.t[i], hit.u = hits.u[i], hit.v = hits.v[i];
+        hit.prim = hits.prim[i], hit.kind = hits.kind[i];
+        hit.ng = {hits.ngx[i], hits.ngy[i], hits.ngz[i]};
+        const int m = world.material_of(hit);
+        const bool mapped = world.mapped(m);
+        const SurfacePoint sp = surface_point(world.surfaces, hit, rays.ray(i).at(hit.t), mapped);
+        sc.normal[i] = sp.ns;
+        sc.material[i] = &world.materials[std::size_t(m)];
+        if (mapped) sc.mapped.push(std::uint32_t(m), sp), sc.mapped_of.push_back(std::uint32_t(i));
+    }
+    if (sc.mapped.size() == 0) return;
+    apply_maps<W>(world.materials, world.material_maps, sc.mapped);
+    for (std::size_t j = 0; j < sc.mapped_of.size(); ++j) {
+        sc.material[sc.mapped_of[j]] = &sc.mapped.result[j];
+        sc.normal[sc.mapped_of[j]] = sc.mapped.normal[j];
+    }
+}
+
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
                  Vec3* out, WaveCounters& counters) {
     const int max_depth = settings.max_depth;
@@ -149,6 +183,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
     for (int depth = 0; depth <= max_depth && wave.rays.size() > 0; ++depth) {
         area_points.clear();
         world.geometry.intersect(wave.rays, hits);
+        surfaces(world, wave.rays, hits, scratch);
         for (Wave& s : scratch.shadow) s.clear();
         Wave& next = scratch.next;
         next.clear();
@@ -163,12 +198,14 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             hit.t = hits.t[i], hit.prim = hits.prim[i], hit.kind = hits.kind[i];
             hit.ng = {hits.ngx[i], hits.ngy[i], hits.ngz[i]};
             const Ray ray = wave.rays.ray(i);
-            const Material& m = world.materials[std::size_t(world.material_of(hit))];
-            // The geometric normal, turned toward the viewer: both faces of a surface are lit.
+            const Material& m = *scratch.material[i];
+            // Both faces of a surface are lit: the normals turned toward the viewer, the
+            // geometric one deciding which side that is.
             const bool leaving = dot(hit.ng, ray.dir) > 0.0f; // from inside a solid, outward
-            const Vec3 nrm = leaving ? -hit.ng : hit.ng;
+            const Vec3 nrm = leaving ? -scratch.normal[i] : scratch.normal[i];
+            const Vec3 face = leaving ? -hit.ng : hit.ng;
             const Vec3 point = ray.at(hit.t);
-            const Vec3 origin = offset_ray_origin<1>(point, nrm);
+            const Vec3 origin = offset_ray_origin<1>(point, face);
             const Vec3 view = normalize(-ray.dir);
             const float opaque = 1.0f - m.transparency;
             colour += w * m.emissive;
@@ -177,8 +214,8 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             for (std::size_t j = 0; j < lights; ++j) {
                 const Light& light = world.lights[j];
                 if (light.kind == Light::Kind::area) {
-                    area_points.push_back({origin, nrm, view, wl, std::uint32_t(j), wave.owner[i],
-                                           std::uint32_t(world.material_of(hit))});
+                    area_points.push_back(
+                        {origin, nrm, view, wl, std::uint32_t(j), wave.owner[i], &m});
                     continue;
                 }
                 const Ray to_light = shadow_ray(light, origin);
@@ -199,7 +236,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 if (!refract(normalize(ray.dir), nrm, eta, t)) {
                     mirror += wt; // total internal reflection
                 } else if (max_component(wt) > settings.cutoff) {
-                    next.push(Ray{offset_ray_origin<1>(point, -nrm), t, 0.0f, kInf}, wave.owner[i],
+                    next.push(Ray{offset_ray_origin<1>(point, -face), t, 0.0f, kInf}, wave.owner[i],
                               wt);
                     ++counters.refraction;
                 }

@@ -12,6 +12,7 @@
 #include "core/math/offset.h"
 #include "core/render/light.h"
 #include "core/render/render.h"
+#include "core/shading/shading_point.h"
 
 namespace pips {
 
@@ -28,11 +29,14 @@ Vec3 shade(const World& world, const Ray& ray, int depth, int max_depth, Counter
 Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int depth, int max_depth,
                        WhittedCounters& counters) {
     if (hit.prim < 0) return world.background;
-    const Material& m = world.materials[std::size_t(world.material_of(hit))];
-    // The geometric normal, turned toward the viewer: both faces of a surface are lit.
-    const Vec3 n = dot(hit.ng, ray.dir) > 0.0f ? -hit.ng : hit.ng;
     const Vec3 p = ray.at(hit.t);
-    const Vec3 origin = offset_ray_origin<1>(p, n);
+    const ShadingPoint sp = shading_point(world, hit, p);
+    const Material& m = sp.material;
+    // Both faces of a surface are lit: the normals turned toward the viewer, the geometric one
+    // deciding which side that is.
+    const bool back = dot(hit.ng, ray.dir) > 0.0f;
+    const Vec3 n = back ? -sp.normal : sp.normal;
+    const Vec3 origin = offset_ray_origin<1>(p, back ? -hit.ng : hit.ng);
     const Vec3 view = normalize(-ray.dir);
     Vec3 colour = m.emissive + m.ambient * world.ambient_light;
     for (const Light& light : world.lights) {

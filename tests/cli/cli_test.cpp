@@ -165,13 +165,20 @@ TEST_CASE("render takes an .iv scene file", "[cli][render]") {
                                          "DEF box_difftex Cube { width 0.5 }\n";
     }
     fs::remove_all(tmp("out"));
-    const Result r = run_pips("render room.iv -W 32 -H 24");
+    // The texture file is missing: one line naming it and the object, exit 1, nothing written.
+    const Result missing = run_pips("render room.iv -W 32 -H 24");
+    CHECK(missing.code == 1);
+    CHECK(lines(missing.err) == 1);
+    CHECK(missing.err.find("wood.png") != std::string::npos);
+    CHECK(missing.err.find("box_difftex") != std::string::npos);
+    CHECK_FALSE(fs::exists(tmp("out/room.png")));
+    const Result r = run_pips("render room.iv -W 32 -H 24 --missing-textures=warn");
     REQUIRE(r.code == 0);
     CHECK(r.out == "out/room.png\nout/room.exr\n");
     CHECK(fs::file_size(tmp("out/room.png")) > 100);
-    // One warning (texture maps are not rendered yet), in the compiler form, and the summary.
+    // One warning (the map left out), in the compiler form, and the summary.
     CHECK(r.err.find("room.iv") != std::string::npos);
-    CHECK(r.err.find("warning: texture maps") != std::string::npos);
+    CHECK(r.err.find("warning: texture map left out") != std::string::npos);
     CHECK(r.err.find("Mrays/s") != std::string::npos);
     // A malformed file: its one error with line and column, exit 1, nothing written.
     { std::ofstream(tmp("broken.iv")) << "#Inventor V2.1 ascii\nSphere { radius }\n"; }

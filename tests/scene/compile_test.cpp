@@ -67,18 +67,26 @@ TEST_CASE("shapes, meshes, materials, lights and camera reach the world", "[scen
     CHECK(floor.t == Approx(6.0f));
 }
 
-TEST_CASE("light kinds reach the world; what cannot be rendered yet is said once",
+TEST_CASE("light kinds reach the world; a missing texture is an error or, asked, a warning",
           "[scene][compile]") {
+    const std::string text =
+        "DirectionalLight { direction 0 -1 0 }\n"
+        "SpotLight { location 0 5 0 direction 0 -1 0 cutOffAngle 0.3 dropOffRate 0.5 }\n"
+        "Material { transparency 0.5 }\nSphere {}\n"
+        "Texture2 { filename \"wood.png\" }\nDEF a_difftex Cube {}\n"
+        "DEF b_difftex Cube {}\n";
+    CHECK_THROWS_WITH(scene::compile_scene(read_scene(text)), Catch::Contains("wood.png") &&
+                                                                  Catch::Contains("a_difftex") &&
+                                                                  Catch::Contains("difftex"));
     std::vector<scene::Warning> warnings;
+    scene::CompileOptions options;
+    options.missing_textures_warn = true;
     const World w = scene::compile_scene(
-        read_scene("DirectionalLight { direction 0 -1 0 }\n"
-                   "SpotLight { location 0 5 0 direction 0 -1 0 cutOffAngle 0.3 dropOffRate 0.5 }\n"
-                   "Material { transparency 0.5 }\nSphere {}\n"
-                   "Texture2 { filename \"wood.png\" }\nDEF a_difftex Cube {}\n"
-                   "DEF b_difftex Cube {}\n"),
-        [&](const scene::Warning& x) { warnings.push_back(x); });
-    REQUIRE(warnings.size() == 1); // one for both textured cubes
-    CHECK(warnings[0].message.find("texture maps") != std::string::npos);
+        read_scene(text), [&](const scene::Warning& x) { warnings.push_back(x); }, nullptr,
+        options);
+    REQUIRE(warnings.size() == 2); // one per map left out
+    CHECK(warnings[0].message.find("wood.png") != std::string::npos);
+    CHECK(w.material_maps.empty()); // nothing was mapped after all
     REQUIRE(w.lights.size() == 2);
     CHECK(w.lights[0].kind == Light::Kind::directional);
     CHECK(w.lights[0].direction.y == -1.0f);

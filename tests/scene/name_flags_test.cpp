@@ -129,9 +129,23 @@ TEST_CASE("separators: empty words skipped, numeric words part of the name, repe
 
 TEST_CASE("flag_words lists the documented flags", "[iv][flags]") {
     std::vector<std::string> words(flag_words().begin(), flag_words().end());
-    CHECK(words.size() == 16);
+    CHECK(words.size() == 17);
     CHECK(words.front() == "difftex");
     CHECK(words[12] == "useCSG");
     CHECK(words[13] == "arealight");
-    CHECK(words.back() == "refl");
+    CHECK(words[15] == "refl");
+    CHECK(words.back() == "bumpscale");
+}
+
+TEST_CASE("bumpscaleN sets the bump scale, with p for the point", "[iv][flags]") {
+    std::vector<std::string> warnings;
+    const auto warn = [&](const std::string& w) { warnings.push_back(w); };
+    const NameFlags f = parse_name_flags("card_bumpmap_bumpscale0p02", warn);
+    REQUIRE(f.bump_scale);
+    CHECK(*f.bump_scale == Approx(0.02f));
+    CHECK(f.has_map(MapSlot::bump));
+    CHECK(warnings.empty());
+    const NameFlags bad = parse_name_flags("card_bumpscale0pxx", warn);
+    CHECK_FALSE(bad.bump_scale);
+    CHECK(warnings.size() == 1);
 }

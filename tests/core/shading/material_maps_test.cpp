@@ -1,0 +1,133 @@
+// core/shading/material_maps.h: decal and modulate per slot, Blinn's bump normal on a known
+// ramp, and the packet path (apply_maps<W>) against the one-lane oracle on mixed batches.
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "core/shading/material_maps.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+
+namespace {
+
+/// A w x h colour texture whose texel (x, y) (y from the bottom) is (x, y, x + y) / 16.
+std::shared_ptr<const Texture> ramp_texture(int w, int h, TextureKind kind) {
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = img.pixel(x, h - 1 - y);
+            p[0] = float(x) / 16.0f, p[1] = float(y) / 16.0f, p[2] = float(x + y) / 16.0f;
+        }
+    return std::make_shared<const Texture>(img, kind);
+}
+
+SurfacePoint at(float s, float t) {
+    SurfacePoint sp;
+    sp.ns = {0, 0, 1}, sp.s = s, sp.t = t, sp.dpds = {1, 0, 0}, sp.dpdt = {0, 1, 0};
+    return sp;
+}
+
+} // namespace
+
+TEST_CASE("decal replaces, modulate multiplies, shininess always modulates", "[shading][maps]") {
+    std::vector<Material> materials(2);
+    materials[0].diffuse = {0.5f, 0.5f, 0.5f};
+    materials[0].shininess = 0.5f;
+    materials[0].transparency = 0.4f;
+    materials[1] = materials[0];
+    std::vector<MaterialMaps> maps(2);
+    const auto colour = ramp_texture(4, 4, TextureKind::colour);
+    const auto scalar = ramp_texture(4, 4, TextureKind::scalar);
+    maps[0][TextureSlot::diffuse] = {colour, false, {}};
+    maps[0][TextureSlot::shininess] = {scalar, false, {}};
+    maps[1][TextureSlot::diffuse] = {colour, true, {}};
+    maps[1][TextureSlot::transparency] = {scalar, true, {}};
+    MapBatch batch;
+    // Texel (2, 1)'s centre: s = 2.5 / 4, t = 1.5 / 4.
+    batch.push(0, at(2.5f / 4, 1.5f / 4));
+    batch.push(1, at(2.5f / 4, 1.5f / 4));
+    apply_maps<W>(materials, maps, batch);
+    CHECK(batch.result[0].diffuse.x == Approx(2.0f / 16));
+    CHECK(batch.result[0].diffuse.y == Approx(1.0f / 16));
+    CHECK(batch.result[0].diffuse.z == Approx(3.0f / 16));
+    CHECK(batch.result[0].shininess == Approx(0.5f * 2.0f / 16)); // "decal" shininess modulates
+    CHECK(batch.result[0].transparency == 0.4f);                  // no map: untouched
+    CHECK(batch.result[1].diffuse.x == Approx(0.5f * 2.0f / 16));
+    CHECK(batch.result[1].transparency == Approx(0.4f * 2.0f / 16));
+    CHECK(batch.result[1].shininess == 0.5f);
+    CHECK(batch.normal[0].z == 1.0f); // no bump map: the normal stays
+}
+
+TEST_CASE("a bump ramp tilts the normal by atan(scale * slope)", "[shading][maps]") {
+    // h = s: dh/ds = 1. Tangents (1, 0, k) and (0, 1, 0): normal (-k, 0, 1) / |..|.
+    const Vec3 n = bumped_normal({0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 1.0f, 0.0f, 0.5f);
+    CHECK(n.x == Approx(-0.5f / std::sqrt(1.25f)));
+    CHECK(n.y == Approx(0.0f).margin(1e-7));
+    CHECK(n.z == Approx(1.0f / std::sqrt(1.25f)));
+    // A flat height leaves the normal; degenerate tangents too.
+    const Vec3 same = bumped_normal({0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 0.0f, 0.0f, 0.5f);
+    CHECK(same.z == 1.0f);
+    const Vec3 none = bumped_normal({0, 1, 0}, {0, 0, 0}, {0, 0, 0}, 3.0f, 2.0f, 0.5f);
+    CHECK(none.y == 1.0f);
+    // Tangents whose cross product points the other way still give a normal on n's side.
+    const Vec3 flipped = bumped_normal({0, 0, 1}, {0, 1, 0}, {1, 0, 0}, 0.2f, 0.1f, 1.0f);
+    CHECK(flipped.z > 0.9f);
+
+    // Through apply_maps: red ramps 1/16 per texel in s and a texel is 1/4 of s, so dh/ds = 0.25.
+    std::vector<Material> materials(1);
+    std::vector<MaterialMaps> maps(1);
+    maps[0][TextureSlot::bump] = {
+        ramp_texture(4, 4, TextureKind::scalar), false, {TextureWrap::clamp, TextureWrap::clamp}};
+    maps[0].bump_scale = 0.5f;
+    MapBatch batch;
+    batch.push(0, at(0.5f, 0.5f));
+    apply_maps<1>(materials, maps, batch);
+    CHECK(batch.normal[0].x == Approx(-0.5f * 0.25f / std::sqrt(1.0f + 0.125f * 0.125f)));
+}
+
+TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][maps]") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.5f, 2.5f);
+    std::vector<Material> materials(4);
+    std::vector<MaterialMaps> maps(4);
+    const auto a = ramp_texture(5, 3, TextureKind::colour);
+    const auto b = ramp_texture(8, 8, TextureKind::colour);
+    const auto h = ramp_texture(6, 7, TextureKind::scalar);
+    maps[0][TextureSlot::diffuse] = {a, false, {}};
+    maps[0][TextureSlot::bump] = {h, false, {}};
+    maps[1][TextureSlot::diffuse] = {b, true, {TextureWrap::clamp, TextureWrap::repeat}};
+    maps[1][TextureSlot::specular] = {a, false, {}};
+    maps[2][TextureSlot::diffuse] = {a, false, {TextureWrap::clamp, TextureWrap::clamp}};
+    maps[2][TextureSlot::ambient] = {b, true, {}};
+    maps[3][TextureSlot::transparency] = {h, false, {}};
+    maps[3][TextureSlot::bump] = {h, false, {TextureWrap::clamp, TextureWrap::clamp}};
+    for (int i = 0; i < 4; ++i)
+        materials[std::size_t(i)].diffuse = {0.1f * float(i + 1), 0.5f, 0.9f};
+    MapBatch packet, lanes;
+    const int n = 3 * W + 5; // a partial last packet
+    for (int i = 0; i < n; ++i) {
+        SurfacePoint sp = at(u(rng), u(rng));
+        sp.dpds = {1, 0.2f, 0}, sp.dpdt = {0.1f, 1, 0.3f};
+        const std::uint32_t m = std::uint32_t(rng() % 4);
+        packet.push(m, sp);
+        lanes.push(m, sp);
+    }
+    apply_maps<W>(materials, maps, packet);
+    apply_maps<1>(materials, maps, lanes);
+    for (int i = 0; i < n; ++i) {
+        const Material& p = packet.result[std::size_t(i)];
+        const Material& l = lanes.result[std::size_t(i)];
+        INFO("point " << i);
+        for (int k = 0; k < 3; ++k) {
+            CHECK(p.diffuse[k] == Approx(l.diffuse[k]).margin(1e-6));
+            CHECK(p.ambient[k] == Approx(l.ambient[k]).margin(1e-6));
+            CHECK(p.specular[k] == Approx(l.specular[k]).margin(1e-6));
+            CHECK(packet.normal[std::size_t(i)][k] ==
+                  Approx(lanes.normal[std::size_t(i)][k]).margin(1e-5));
+        }
+        CHECK(p.transparency == Approx(l.transparency).margin(1e-6));
+    }
+}
