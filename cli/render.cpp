@@ -45,6 +45,7 @@ struct RenderOptions {
     float cutoff = 1.0f / 256.0f;
     int shadow_samples = 9;
     int shadow_refine = 2;
+    std::string fresnel = "none";
     int threads = 0;
     std::vector<std::string> aovs;
     std::string preview;
@@ -148,6 +149,7 @@ int run_render(RenderOptions o) {
     settings.cutoff = o.cutoff;
     settings.shadow_samples = o.shadow_samples;
     settings.shadow_refine = o.shadow_refine;
+    settings.schlick = o.fresnel == "schlick";
     settings.aovs = o.aovs;
     try {
         check_adaptive_settings(settings.sampling);
@@ -314,6 +316,11 @@ Run add_render(CLI::App& app) {
     cmd->add_option("--shadow-refine", o->shadow_refine,
                     "Area lights: in the penumbra, a grid this many times finer per side (1: off)")
         ->check(CLI::Range(1, 8))
+        ->capture_default_str();
+    cmd->add_option("--fresnel", o->fresnel,
+                    "Transparent surfaces: none (all refracts, as the seed) or schlick (Schlick's "
+                    "Fresnel term sends part to the mirror ray)")
+        ->check(CLI::IsMember({"none", "schlick"}))
         ->capture_default_str();
     cmd->add_option("--cutoff", o->cutoff,
                     "No secondary ray whose weight is below this in every channel")

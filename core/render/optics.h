@@ -25,4 +25,22 @@ inline bool refract(const Vec3& d, const Vec3& n, float eta, Vec3& t) {
     return true;
 }
 
+/// Schlick's approximation of the Fresnel reflectance of an unpolarised ray meeting the boundary
+/// between indices n_from and n_to at cos_i = cos(incidence) (Schlick, Computer Graphics Forum
+/// 1994): R0 + (1 - R0) (1 - cos)^5 with R0 = ((n_from - n_to) / (n_from + n_to))^2; going into
+/// the denser side the cosine is the incident one, coming out of it the transmitted one.
+inline float schlick(float cos_i, float n_from, float n_to) {
+    const float r = (n_from - n_to) / (n_from + n_to);
+    const float r0 = r * r;
+    float c = cos_i;
+    if (n_from > n_to) {
+        const float eta = n_from / n_to;
+        const float sin2_t = eta * eta * (1.0f - cos_i * cos_i);
+        if (sin2_t >= 1.0f) return 1.0f; // total internal reflection
+        c = std::sqrt(1.0f - sin2_t);
+    }
+    const float m = 1.0f - c;
+    return r0 + (1.0f - r0) * (m * m) * (m * m) * m;
+}
+
 } // namespace pips

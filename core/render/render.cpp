@@ -8,7 +8,6 @@
 
 #include "core/error.h"
 #include "core/render/camera.h"
-#include "core/shading/shading_point.h"
 #include "core/render/wavefront.h"
 #include "core/shading/shading_point.h"
 
@@ -89,10 +88,10 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         for (std::size_t i = 0; i < n; ++i)
             camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
         WaveCounters counters;
-        shade_waves(
-            world, camera,
-            {settings.max_depth, settings.cutoff, settings.shadow_samples, settings.shadow_refine},
-            out, counters);
+        shade_waves(world, camera,
+                    {settings.max_depth, settings.cutoff, settings.shadow_samples,
+                     settings.shadow_refine, settings.schlick},
+                    out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
         refraction += counters.refraction;

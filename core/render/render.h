@@ -19,6 +19,7 @@ struct RenderSettings {
     float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this everywhere
     int shadow_samples = 9;       ///< area lights: first shadow rays per point (a square)
     int shadow_refine = 2;        ///< penumbra: refine^2 times as many more; 1 turns it off
+    bool schlick = false;         ///< Schlick's Fresnel term on transparent surfaces (WaveSettings)
     /// Extra channels: "spp" (samples per pixel), and from each pixel's centre ray "depth",
     /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
     /// primitive tests).

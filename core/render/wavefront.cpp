@@ -46,7 +46,11 @@ struct Scratch {
     std::vector<std::uint32_t> area_hit, area_rays_of; ///< per point: visible rays, all rays
     Wave current, next;
     std::vector<Wave> shadow; ///< one per light; weight holds the light's unshadowed term
-    Wave through;             ///< shadow rays going on past transparent surfaces
+    RayStream through;        ///< shadow rays going on past transparent surfaces
+    std::vector<std::uint32_t> through_of;  ///< the original shadow ray of each
+    std::vector<Vec3> transmitted;          ///< per shadow ray: the light that gets through
+    std::vector<Vec3> area_first;           ///< per area point: its first traced ray's light
+    std::vector<std::uint8_t> area_differs; ///< per area point: its rays disagree
     HitStream hits;
     std::vector<std::uint8_t> blocked;
     /// Per ray of the current wave: its material (maps applied) and shading normal.
@@ -91,15 +95,77 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
     }
 }
 
-/// Traces the pushed area-light shadow rays and adds the visible ones' terms per point.
-void trace_area_rays(const World& world, Scratch& sc, WaveCounters& counters) {
-    world.geometry.occluded(sc.area_rays, sc.blocked);
-    for (std::size_t i = 0; i < sc.area_rays.size(); ++i) {
-        if (sc.blocked[i]) continue;
-        sc.area_sum[sc.area_of[i]] += sc.area_seen[i];
-        ++sc.area_hit[sc.area_of[i]];
+/// What fraction of the light gets through along each shadow ray of `rays` (each ray a segment
+/// to the light): 0 where an opaque surface blocks it, else the product of the transparency times
+/// the diffuse colour of every transparent surface it passes (at most kMaxShadowSurfaces). In
+/// scenes without transparent materials, the any-hit kernel alone.
+void transmittance(const World& world, bool transparent_scene, const RayStream& rays, Scratch& sc,
+                   WaveCounters& counters) {
+    const std::size_t n = rays.size();
+    sc.transmitted.assign(n, Vec3{0, 0, 0});
+    counters.shadow += n;
+    if (!transparent_scene) {
+        world.geometry.occluded(rays, sc.blocked);
+        for (std::size_t i = 0; i < n; ++i)
+            if (!sc.blocked[i]) sc.transmitted[i] = {1, 1, 1};
+        return;
     }
-    counters.shadow += sc.area_rays.size();
+    // Closest hits, each transparent surface passing the light on attenuated and tinted, until
+    // the light or an opaque surface.
+    for (std::size_t i = 0; i < n; ++i) sc.transmitted[i] = {1, 1, 1};
+    const RayStream* current = &rays;
+    std::vector<std::uint32_t> of(n), next_of;
+    for (std::size_t i = 0; i < n; ++i) of[i] = std::uint32_t(i);
+    RayStream pending;
+    for (int pass = 0; current->size() > 0; ++pass) {
+        world.geometry.intersect(*current, sc.hits);
+        sc.through.clear(), next_of.clear();
+        for (std::size_t i = 0; i < current->size(); ++i) {
+            if (sc.hits.prim[i] < 0) continue; // reached the light: keeps what it carries
+            Vec3& carried = sc.transmitted[of[i]];
+            Hit hit;
+            hit.prim = sc.hits.prim[i], hit.kind = sc.hits.kind[i];
+            const Material& m = world.materials[std::size_t(world.material_of(hit))];
+            carried = carried * (m.diffuse * m.transparency);
+            if (m.transparency <= 0.0f || pass >= kMaxShadowSurfaces ||
+                max_component(carried) <= 0.0f) {
+                carried = {0, 0, 0};
+                continue;
+            }
+            const Ray r = current->ray(i);
+            const float th = sc.hits.t[i];
+            const Vec3 ng{sc.hits.ngx[i], sc.hits.ngy[i], sc.hits.ngz[i]};
+            // Just past the surface, on the far side from where the ray came; the rest of the
+            // segment.
+            const Vec3 beyond = dot(ng, r.dir) > 0.0f ? ng : -ng;
+            sc.through.push(Ray{offset_ray_origin<1>(r.at(th), beyond), r.dir, 0.0f, r.tmax - th});
+            next_of.push_back(of[i]);
+            ++counters.shadow;
+        }
+        std::swap(pending, sc.through);
+        std::swap(of, next_of);
+        current = &pending;
+    }
+}
+
+/// Traces the pushed area-light shadow rays and adds what gets through per point; a point's
+/// rays that carry different light (some blocked, some not, or through different thicknesses)
+/// mark it as in the penumbra.
+void trace_area_rays(const World& world, bool transparent_scene, Scratch& sc,
+                     WaveCounters& counters) {
+    transmittance(world, transparent_scene, sc.area_rays, sc, counters);
+    for (std::size_t i = 0; i < sc.area_rays.size(); ++i) {
+        const std::uint32_t a = sc.area_of[i];
+        const Vec3& tr = sc.transmitted[i];
+        if (sc.area_first[a].x < 0.0f) // the point's first ray
+            sc.area_first[a] = tr;
+        else if (tr.x != sc.area_first[a].x || tr.y != sc.area_first[a].y ||
+                 tr.z != sc.area_first[a].z)
+            sc.area_differs[a] = 1;
+        if (max_component(tr) <= 0.0f) continue;
+        sc.area_sum[a] += sc.area_seen[i] * tr;
+        ++sc.area_hit[a];
+    }
     sc.area_rays.clear(), sc.area_of.clear(), sc.area_seen.clear();
 }
 
@@ -107,27 +173,31 @@ void trace_area_rays(const World& world, Scratch& sc, WaveCounters& counters) {
 /// light's intensity is shared out over the rays a point sends, each visible ray adding its
 /// Lambert and Phong terms toward its point of the light. A ray that is behind the shading
 /// point's surface or reaches the light's back counts as dark, not as disagreement.
-void shade_area_lights(const World& world, const WaveSettings& settings, Scratch& sc, Vec3* out,
-                       WaveCounters& counters) {
+void shade_area_lights(const World& world, const WaveSettings& settings, bool transparent_scene,
+                       Scratch& sc, Vec3* out, WaveCounters& counters) {
     const std::size_t count = sc.area_points.size();
     if (count == 0) return;
     const int n = std::max(1, int(std::lround(std::sqrt(double(settings.shadow_samples)))));
     sc.area_sum.assign(count, Vec3{0, 0, 0});
     sc.area_hit.assign(count, 0);
     sc.area_rays_of.assign(count, 0);
+    sc.area_first.assign(count, Vec3{-1, -1, -1}); // no ray traced yet
+    sc.area_differs.assign(count, 0);
     std::vector<std::uint32_t> all(count);
     for (std::size_t a = 0; a < count; ++a) all[a] = std::uint32_t(a);
     push_area_rays(world, sc, all, n, 0);
     std::vector<std::uint32_t> traced(count);
     for (std::size_t a = 0; a < count; ++a) traced[a] = sc.area_rays_of[a];
-    trace_area_rays(world, sc, counters);
-    // Penumbra: some of the first rays reached the light and some did not.
+    trace_area_rays(world, transparent_scene, sc, counters);
+    // Penumbra: the first rays did not all bring the same light (some reached the light and
+    // some did not, or through different transparent surfaces).
     std::vector<std::uint32_t> penumbra;
     for (std::size_t a = 0; a < count; ++a)
-        if (sc.area_hit[a] > 0 && sc.area_hit[a] < traced[a]) penumbra.push_back(std::uint32_t(a));
+        if ((sc.area_hit[a] > 0 && sc.area_hit[a] < traced[a]) || sc.area_differs[a])
+            penumbra.push_back(std::uint32_t(a));
     if (settings.shadow_refine > 1 && !penumbra.empty()) {
         push_area_rays(world, sc, penumbra, n * settings.shadow_refine, 1);
-        trace_area_rays(world, sc, counters);
+        trace_area_rays(world, transparent_scene, sc, counters);
     }
     for (std::size_t a = 0; a < count; ++a) {
         const AreaPoint& p = sc.area_points[a];
@@ -231,9 +301,16 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             if (m.transparency > 0.0f) {
                 // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.
                 const float eta = leaving ? m.ior : 1.0f / m.ior;
-                const Vec3 wt = w * m.transparency;
+                Vec3 wt = w * m.transparency;
+                const Vec3 d = normalize(ray.dir);
+                if (settings.schlick) {
+                    const float r = leaving ? schlick(-dot(d, nrm), m.ior, 1.0f)
+                                            : schlick(-dot(d, nrm), 1.0f, m.ior);
+                    mirror += wt * r;
+                    wt = wt * (1.0f - r);
+                }
                 Vec3 t;
-                if (!refract(normalize(ray.dir), nrm, eta, t)) {
+                if (!refract(d, nrm, eta, t)) {
                     mirror += wt; // total internal reflection
                 } else if (max_component(wt) > settings.cutoff) {
                     next.push(Ray{offset_ray_origin<1>(point, -face), t, 0.0f, kInf}, wave.owner[i],
@@ -248,44 +325,11 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
         }
         for (std::size_t j = 0; j < lights; ++j) {
             Wave& s = scratch.shadow[j];
-            counters.shadow += s.rays.size();
-            if (!transparent_scene) {
-                world.geometry.occluded(s.rays, scratch.blocked);
-                for (std::size_t i = 0; i < s.rays.size(); ++i)
-                    if (!scratch.blocked[i]) out[s.owner[i]] += s.weight[i];
-                continue;
-            }
-            // Through transparent surfaces: closest hits, each transparent one passing the
-            // light on attenuated by its transparency and tinted by its diffuse colour, until
-            // the light or an opaque surface.
-            Wave& through = scratch.through;
-            for (int pass = 0; s.rays.size() > 0; ++pass) {
-                world.geometry.intersect(s.rays, hits);
-                through.clear();
-                for (std::size_t i = 0; i < s.rays.size(); ++i) {
-                    if (hits.prim[i] < 0) {
-                        out[s.owner[i]] += s.weight[i];
-                        continue;
-                    }
-                    Hit hit;
-                    hit.prim = hits.prim[i], hit.kind = hits.kind[i];
-                    const Material& m = world.materials[std::size_t(world.material_of(hit))];
-                    const Vec3 passed = s.weight[i] * (m.diffuse * m.transparency);
-                    if (m.transparency <= 0.0f || pass >= kMaxShadowSurfaces ||
-                        max_component(passed) <= 0.0f)
-                        continue;
-                    const Ray r = s.rays.ray(i);
-                    const Vec3 ng{hits.ngx[i], hits.ngy[i], hits.ngz[i]};
-                    // Just past the surface, on the far side from where the ray came.
-                    const Vec3 beyond = dot(ng, r.dir) > 0.0f ? ng : -ng;
-                    const Vec3 o = offset_ray_origin<1>(r.at(hits.t[i]), beyond);
-                    through.push(shadow_ray(world.lights[j], o), s.owner[i], passed);
-                    ++counters.shadow;
-                }
-                std::swap(s, through);
-            }
+            transmittance(world, transparent_scene, s.rays, scratch, counters);
+            for (std::size_t i = 0; i < s.rays.size(); ++i)
+                out[s.owner[i]] += s.weight[i] * scratch.transmitted[i];
         }
-        shade_area_lights(world, settings, scratch, out, counters);
+        shade_area_lights(world, settings, transparent_scene, scratch, out, counters);
         std::swap(scratch.current, scratch.next);
     }
 }

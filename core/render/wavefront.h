@@ -27,6 +27,10 @@ struct WaveSettings {
     /// 9 + 36 = 45 in the penumbra; refine 1 turns the refinement off.
     int shadow_samples = 9;
     int shadow_refine = 2;
+    /// Split a transparent surface's weight between the refracted and the mirror ray by
+    /// Schlick's Fresnel term; off (the seed's look): all of it refracts, barring total internal
+    /// reflection.
+    bool schlick = false;
 };
 
 /// Shades the rays of `camera` (n = camera.size()) into out[0 .. n). A hit's colour is its

@@ -210,3 +210,104 @@ TEST_CASE("area lights: 9 shadow rays in full light or shadow, 45 in the penumbr
     // at its centre (0, 4, 0), seen from (-2, 0, 0.1): diffuse 0.8 times cos = 4 / |(2, 4, 0.1)|.
     CHECK(lit == Approx(0.8f * 4.0f / std::sqrt(20.01f)).epsilon(0.05));
 }
+
+TEST_CASE("area light shadows pass transparent surfaces attenuated and tinted",
+          "[render][light][area]") {
+    // The floor under a 1 x 1 area light at y = 4; a pane at y = 2 covering the whole light
+    // from the origin, half transparent and red, or clear and white.
+    auto shade = [](float transparency, const Vec3& colour, bool whole) {
+        WorldInput w;
+        Material floor, pane;
+        floor.ambient = pane.ambient = {0, 0, 0};
+        floor.diffuse = {1, 1, 1};
+        pane.diffuse = colour;
+        pane.transparency = transparency;
+        w.materials = {floor, pane};
+        // The pane over x in [-5, 5], or [-5, 0] (half the light seen through it).
+        const float s = 20.0f, p = 5.0f, right = whole ? p : 0.0f;
+        w.geometry.triangles = {{{-s, 0, -s}, {-s, 0, s}, {s, 0, s}},
+                                {{-s, 0, -s}, {s, 0, s}, {s, 0, -s}},
+                                {{-p, 2, -p}, {-p, 2, p}, {right, 2, p}},
+                                {{-p, 2, -p}, {right, 2, p}, {right, 2, -p}}};
+        w.triangle_material = {0, 0, 1, 1};
+        Light area{{-0.5f, 4, -0.5f}, {1, 1, 1}, Light::Kind::area};
+        area.edge_u = {1, 0, 0}, area.edge_v = {0, 0, 1};
+        w.lights = {area};
+        const World world = build_world(std::move(w));
+        RayStream rays;
+        rays.push(Ray{{0.013f, 1, 0.011f}, {0, -1, 0}, 0.0f, kInf});
+        Vec3 out;
+        WaveCounters c;
+        shade_waves(world, rays, {0, 0.0f, 9, 2}, &out, c);
+        return std::pair{out, c.shadow};
+    };
+    const auto [clear, clear_rays] = shade(1.0f, {1, 1, 1}, true);
+    const auto [half, half_rays] = shade(0.5f, {1, 0, 0}, true);
+    CHECK(clear.x > 0.5f);
+    // Every ray passes the same pane: no penumbra, 9 rays and 9 continuations past the pane.
+    CHECK(half_rays == 18);
+    CHECK(half.x == Approx(0.5f * clear.x).epsilon(1e-5));
+    CHECK(half.y == 0.0f);
+    // Half the light seen through the pane: the rays disagree, so the point is refined (45
+    // rays, plus a continuation for each that passes the pane), and half the light is dimmed.
+    const auto [part, part_rays] = shade(0.5f, {1, 1, 1}, false);
+    CHECK(part_rays > 45);
+    CHECK(part_rays < 90);
+    CHECK(part.x == Approx(0.75f * clear.x).epsilon(0.1));
+}
+
+TEST_CASE("Lambert and Phong terms match their closed forms", "[render][light]") {
+    Material m;
+    m.diffuse = {0.5f, 0.25f, 1.0f};
+    m.specular = {0.2f, 0.2f, 0.2f};
+    m.shininess = 0.25f; // exponent 32
+    const Vec3 n{0, 0, 1};
+    const float a = 0.6f; // the light 0.6 rad from the normal, the viewer 0.2 rad the other way
+    const Vec3 l{std::sin(a), 0, std::cos(a)}, view{-std::sin(0.2f), 0, std::cos(0.2f)};
+    const Vec3 seen = phong(m, n, l, view, {2, 2, 2});
+    // The half vector is 0.2 rad from n: specular 0.2 * 2 * cos(0.2)^32.
+    const float spec = 0.2f * 2.0f * std::pow(std::cos(0.2f), 32.0f);
+    CHECK(seen.x == Approx(0.5f * 2.0f * std::cos(a) + spec));
+    CHECK(seen.y == Approx(0.25f * 2.0f * std::cos(a) + spec));
+    // Shininess 0: exponent 1 (at least), not 0.
+    m.shininess = 0.0f;
+    const Vec3 dull = phong(m, n, l, view, {1, 1, 1});
+    CHECK(dull.z == Approx(std::cos(a) + 0.2f * std::cos(0.2f)));
+    // No specular colour: Lambert only, even where the half vector faces away.
+    m.specular = {0, 0, 0};
+    CHECK(phong(m, n, l, view, {1, 1, 1}).x == Approx(0.5f * std::cos(a)));
+}
+
+TEST_CASE("Schlick's term: 4% at normal incidence on glass, 1 at grazing and beyond TIR",
+          "[render][optics]") {
+    CHECK(schlick(1.0f, 1.0f, 1.5f) == Approx(0.04f));
+    CHECK(schlick(1.0f, 1.5f, 1.0f) == Approx(0.04f)); // same either way at normal incidence
+    CHECK(schlick(0.0f, 1.0f, 1.5f) == Approx(1.0f));
+    CHECK(schlick(0.5f, 1.5f, 1.0f) == 1.0f); // 60 degrees inside glass: beyond 41.8
+    const float r45 = schlick(std::cos(0.785398f), 1.0f, 1.5f);
+    CHECK(r45 > 0.04f);
+    CHECK(r45 < 0.1f);
+    // In the wave shader: a clear pane seen head-on sends 4% of its weight to the mirror ray.
+    WorldInput w;
+    Material pane;
+    pane.ambient = pane.diffuse = {0, 0, 0};
+    pane.transparency = 1.0f;
+    w.materials = {pane};
+    w.geometry.triangles = {{{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}}};
+    w.triangle_material = {0};
+    w.background = {1, 1, 1};
+    w.lights = {{{0, 0, 5}, {0, 0, 0}}};
+    const World world = build_world(std::move(w));
+    RayStream rays;
+    rays.push(Ray{{0.2f, -0.3f, 1}, {0, 0, -1}, 0.0f, kInf});
+    Vec3 plain, fresnel;
+    WaveCounters c0, c1;
+    WaveSettings s{1, 0.0f};
+    shade_waves(world, rays, s, &plain, c0);
+    s.schlick = true;
+    shade_waves(world, rays, s, &fresnel, c1);
+    CHECK(c0.reflection == 0); // no specular colour, no Fresnel: no mirror ray
+    CHECK(c1.reflection == 1);
+    CHECK(plain.x == Approx(1.0f));   // the background through the pane
+    CHECK(fresnel.x == Approx(1.0f)); // 96% through and 4% reflected: both see the background
+}
