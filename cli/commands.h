@@ -14,5 +14,6 @@ using Run = std::function<int()>;
 Run add_render(CLI::App& app);
 Run add_info(CLI::App& app);
 Run add_compare(CLI::App& app);
+Run add_card_art(CLI::App& app);
 
 } // namespace pips::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add(pips::cli::add_render);
     add(pips::cli::add_info);
     add(pips::cli::add_compare);
+    add(pips::cli::add_card_art);
 
     try {
         app.parse(argc, argv);
