@@ -16,6 +16,17 @@ namespace {
 
 /// Transparent surfaces a shadow ray passes through at most (then it counts as blocked).
 constexpr int kMaxShadowSurfaces = 16;
+/// The colour a transparent surface filters light by, refracted or on its way to a light: its
+/// diffuse colour scaled so its largest channel is 1 (white for a black diffuse colour), so that
+/// the transparency alone says how much of the dominant colour passes.
+inline Vec3 filter_colour(const Material& m) {
+    const float top = max_component(m.diffuse);
+    return top > 0.0f ? m.diffuse * (1.0f / top) : Vec3{1, 1, 1};
+}
+
+/// Area lights: shading points whose path weight is below this in every channel send one shadow
+/// ray instead of the seed's 9 (or 45); see shade_area_lights.
+constexpr float kWeakPath = 0.25f;
 
 /// A wave's rays: the ray, which sample it belongs to, and the weight the sample sees it with.
 struct Wave {
@@ -126,7 +137,7 @@ void transmittance(const World& world, bool transparent_scene, const RayStream& 
             Hit hit;
             hit.prim = sc.hits.prim[i], hit.kind = sc.hits.kind[i];
             const Material& m = world.materials[std::size_t(world.material_of(hit))];
-            carried = carried * (m.diffuse * m.transparency);
+            carried = carried * (filter_colour(m) * m.transparency);
             if (m.transparency <= 0.0f || pass >= kMaxShadowSurfaces ||
                 max_component(carried) <= 0.0f) {
                 carried = {0, 0, 0};
@@ -183,18 +194,24 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
     sc.area_rays_of.assign(count, 0);
     sc.area_first.assign(count, Vec3{-1, -1, -1}); // no ray traced yet
     sc.area_differs.assign(count, 0);
-    std::vector<std::uint32_t> all(count);
-    for (std::size_t a = 0; a < count; ++a) all[a] = std::uint32_t(a);
-    push_area_rays(world, sc, all, n, 0);
+    // Points seen with a full weight get the seed's rule; those far down a path (seen through
+    // reflections and refractions at a weight below kWeakPath) one jittered ray over the whole
+    // light, as they barely show.
+    std::vector<std::uint32_t> strong, weak;
+    for (std::size_t a = 0; a < count; ++a)
+        (max_component(sc.area_points[a].weight) >= kWeakPath ? strong : weak)
+            .push_back(std::uint32_t(a));
+    push_area_rays(world, sc, strong, n, 0);
+    push_area_rays(world, sc, weak, 1, 0);
     std::vector<std::uint32_t> traced(count);
     for (std::size_t a = 0; a < count; ++a) traced[a] = sc.area_rays_of[a];
     trace_area_rays(world, transparent_scene, sc, counters);
     // Penumbra: the first rays did not all bring the same light (some reached the light and
     // some did not, or through different transparent surfaces).
     std::vector<std::uint32_t> penumbra;
-    for (std::size_t a = 0; a < count; ++a)
+    for (const std::uint32_t a : strong)
         if ((sc.area_hit[a] > 0 && sc.area_hit[a] < traced[a]) || sc.area_differs[a])
-            penumbra.push_back(std::uint32_t(a));
+            penumbra.push_back(a);
     if (settings.shadow_refine > 1 && !penumbra.empty()) {
         push_area_rays(world, sc, penumbra, n * settings.shadow_refine, 1);
         trace_area_rays(world, transparent_scene, sc, counters);
@@ -301,7 +318,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             if (m.transparency > 0.0f) {
                 // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.
                 const float eta = leaving ? m.ior : 1.0f / m.ior;
-                Vec3 wt = w * m.transparency;
+                Vec3 wt = w * filter_colour(m) * m.transparency;
                 const Vec3 d = normalize(ray.dir);
                 if (settings.schlick) {
                     const float r = leaving ? schlick(-dot(d, nrm), m.ior, 1.0f)

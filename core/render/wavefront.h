@@ -24,7 +24,8 @@ struct WaveSettings {
     /// Area lights, the seed's rule: shadow rays to jittered points of an n x n grid over the
     /// light (n * n = shadow_samples, a square); where they disagree (penumbra), refine^2 times
     /// as many more on a grid refine times as fine. 9 and 2: 9 rays in full light or shadow,
-    /// 9 + 36 = 45 in the penumbra; refine 1 turns the refinement off.
+    /// 9 + 36 = 45 in the penumbra; refine 1 turns the refinement off. Points seen at a path
+    /// weight below 1/4 in every channel (deep in reflections and refractions) send one ray.
     int shadow_samples = 9;
     int shadow_refine = 2;
     /// Split a transparent surface's weight between the refracted and the mirror ray by
@@ -36,11 +37,12 @@ struct WaveSettings {
 /// Shades the rays of `camera` (n = camera.size()) into out[0 .. n). A hit's colour is its
 /// emission, plus (1 - transparency) times its ambient and lit Phong terms, plus the mirror ray
 /// weighted by the mirror weight (the specular colour unless set), plus the refracted ray
-/// weighted by the transparency (Snell's law with the material's index inside, 1 outside; on
-/// total internal reflection the refracted weight goes to the mirror ray). No Fresnel term, as
-/// in the seed tracer. Shadow rays pass transparent surfaces attenuated by their transparency
-/// and tinted by their diffuse colour (so a red glass die casts a red shadow); in scenes with
-/// no transparent material they are traced with the any-hit kernel.
+/// weighted by the transparency and filtered by the diffuse colour scaled to a largest channel of
+/// 1 (Snell's law with the material's index inside, 1 outside; on total internal reflection the
+/// refracted weight goes to the mirror ray). No Fresnel term unless asked (schlick), as in the
+/// seed tracer. Shadow rays pass transparent surfaces attenuated and filtered the same way (so a
+/// red plastic die casts a red shadow and shows red through); in scenes with no transparent
+/// material they are traced with the any-hit kernel.
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
                  Vec3* out, WaveCounters& counters);
 
