@@ -1,6 +1,9 @@
 #pragma once
 // Spawned-ray origins that cannot re-hit the surface they leave.
 
+#include <cmath>
+
+#include "core/math/ray.h"
 #include "simd/simd.h"
 
 namespace pips {
@@ -26,6 +29,23 @@ inline Vec3v<K> offset_ray_origin(const Vec3v<K>& p, const Vec3v<K>& n) {
             select(abs(p[i]) < vfloat<K>(kOrigin), fma(vfloat<K>(kFloatScale), n[i], p[i]), p_i);
     }
     return out;
+}
+
+/// The hit point at parameter t of a ray moved off its surface along the unit normal n. The
+/// point o + t d computed in float is off the true surface by rounding of the sum and of t,
+/// which grows with |o| and |t d|, not with the point's own coordinates (a camera 16 units away
+/// from a surface near the origin puts it 1e-6 off, more than the ulp steps of
+/// offset_ray_origin). So the point is first moved along n by a bound on that error,
+/// kPointError * (max|o| + t max|d|), about 30 ulps of the larger magnitude, then offset as
+/// offset_ray_origin does. Wächter and Binder (op. cit.) assume a hit point recomputed from
+/// barycentrics; this is the equivalent for the o + t d form the shaders use.
+inline Vec3 offset_hit_point(const Ray& ray, float t, const Vec3& n) {
+    constexpr float kPointError = 32.0f / 16777216.0f; // 32 units of 2^-24
+    const auto big = [](const Vec3& v) {
+        return std::fmax(std::fabs(v.x), std::fmax(std::fabs(v.y), std::fabs(v.z)));
+    };
+    const float error = kPointError * (big(ray.org) + std::fabs(t) * big(ray.dir));
+    return offset_ray_origin<1>(ray.at(t) + n * error, n);
 }
 
 } // namespace pips

@@ -149,7 +149,7 @@ void transmittance(const World& world, bool transparent_scene, const RayStream& 
             // Just past the surface, on the far side from where the ray came; the rest of the
             // segment.
             const Vec3 beyond = dot(ng, r.dir) > 0.0f ? ng : -ng;
-            sc.through.push(Ray{offset_ray_origin<1>(r.at(th), beyond), r.dir, 0.0f, r.tmax - th});
+            sc.through.push(Ray{offset_hit_point(r, th, beyond), r.dir, 0.0f, r.tmax - th});
             next_of.push_back(of[i]);
             ++counters.shadow;
         }
@@ -292,7 +292,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             const Vec3 nrm = leaving ? -scratch.normal[i] : scratch.normal[i];
             const Vec3 face = leaving ? -hit.ng : hit.ng;
             const Vec3 point = ray.at(hit.t);
-            const Vec3 origin = offset_ray_origin<1>(point, face);
+            const Vec3 origin = offset_hit_point(ray, hit.t, face);
             const Vec3 view = normalize(-ray.dir);
             const float opaque = 1.0f - m.transparency;
             colour += w * m.emissive;
@@ -330,8 +330,8 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 if (!refract(d, nrm, eta, t)) {
                     mirror += wt; // total internal reflection
                 } else if (max_component(wt) > settings.cutoff) {
-                    next.push(Ray{offset_ray_origin<1>(point, -face), t, 0.0f, kInf}, wave.owner[i],
-                              wt);
+                    next.push(Ray{offset_hit_point(ray, hit.t, -face), t, 0.0f, kInf},
+                              wave.owner[i], wt);
                     ++counters.refraction;
                 }
             }

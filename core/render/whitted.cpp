@@ -36,7 +36,7 @@ Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int d
     // deciding which side that is.
     const bool back = dot(hit.ng, ray.dir) > 0.0f;
     const Vec3 n = back ? -sp.normal : sp.normal;
-    const Vec3 origin = offset_ray_origin<1>(p, back ? -hit.ng : hit.ng);
+    const Vec3 origin = offset_hit_point(ray, hit.t, back ? -hit.ng : hit.ng);
     const Vec3 view = normalize(-ray.dir);
     Vec3 colour = m.emissive + m.ambient * world.ambient_light;
     for (const Light& light : world.lights) {

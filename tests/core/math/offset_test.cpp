@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/geometry/geometry.h"
 #include "core/math/offset.h"
 #include "tests/support/widths.h"
 
@@ -86,4 +87,28 @@ TEMPLATE_LIST_TEST_CASE("packet offset_ray_origin equals the scalar one", "[math
             CHECK((v.x == s.x && v.y == s.y && v.z == s.z));
         }
     }
+}
+
+TEST_CASE("hit points seen from afar leave their surface: offset_hit_point", "[math][offset]") {
+    // A card-like triangle near z = 0.035 seen from ~16 units away: o + t d is off the plane by
+    // about 1e-6, beyond 256 ulps of 0.035. Shadow rays straight up must not hit it again.
+    GeometryInput in;
+    in.triangles = {{{-3, -3, 0.035f}, {3, -3, 0.036f}, {0, 4, 0.0345f}}};
+    const Geometry g = Geometry::build(in);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    int plain_failures = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 target{u(rng), -0.5f + 1.5f * u(rng), 0.0f};
+        const Vec3 eye{8.0f * u(rng), -12.0f + 2.0f * u(rng), 9.0f + 2.0f * u(rng)};
+        const Ray view{eye, target - eye, 0.0f, kInf};
+        const Hit h = g.intersect1(view);
+        REQUIRE(h.prim == 0);
+        const Vec3 n = h.ng.z > 0 ? h.ng : -h.ng; // the side the viewer is on
+        const Vec3 up{0.1f * u(rng), 0.1f * u(rng), 1.0f};
+        CHECK_FALSE(g.occluded1(Ray{offset_hit_point(view, h.t, n), up, 0.0f, kInf}));
+        plain_failures += g.occluded1(Ray{offset_ray_origin<1>(view.at(h.t), n), up, 0.0f, kInf});
+    }
+    // The coordinate-scaled offset alone does fail here, which is why offset_hit_point exists.
+    CHECK(plain_failures > 0);
 }
