@@ -11,7 +11,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
-#include "core/image/srgb.h"
+#include "scene/card_textures.h"
 
 namespace pips::cli {
 
@@ -25,13 +25,6 @@ struct CardArtOptions {
     std::uint32_t seed = 1;
     bool quiet = false;
 };
-
-/// write_png stores to_srgb8 of each value, but bump maps are read back linear (code / 255):
-/// pre-decoding the heights makes the stored code round(h * 255).
-Image for_linear_png(Image height) {
-    for (float& v : height.rgb) v = srgb_to_linear(v);
-    return height;
-}
 
 } // namespace
 
@@ -72,7 +65,7 @@ Run add_card_art(CLI::App& app) {
                 ++files;
             }
         write_png(scene::card_back(size), out("back"));
-        write_png(for_linear_png(scene::machine_marks(size, o->seed)), out("marks"));
+        write_png(scene::bump_map_for_png(scene::machine_marks(size, o->seed)), out("marks"));
         write_png(scene::felt_texture(o->table_size, o->seed), out("felt"));
         write_png(scene::wood_texture(o->table_size, o->seed), out("wood"));
         files += 4;

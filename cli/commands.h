@@ -15,5 +15,6 @@ Run add_render(CLI::App& app);
 Run add_info(CLI::App& app);
 Run add_compare(CLI::App& app);
 Run add_card_art(CLI::App& app);
+Run add_cardgen(CLI::App& app);
 
 } // namespace pips::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     add(pips::cli::add_info);
     add(pips::cli::add_compare);
     add(pips::cli::add_card_art);
+    add(pips::cli::add_cardgen);
 
     try {
         app.parse(argc, argv);

@@ -1,6 +1,11 @@
 #include "scene/builtin.h"
 
+#include <algorithm>
+
 #include "core/error.h"
+#include "scene/card_textures.h"
+#include "scene/compile.h"
+#include "scene/seed_scenes.h"
 
 namespace pips::scene {
 
@@ -19,13 +24,13 @@ void add_sphere(WorldInput& w, const Vec3& centre, float radius, int material) {
     w.sphere_material.push_back(material);
 }
 
-int add_material(WorldInput& w, const Material& m) {
+int add_material(WorldInput& w, const pips::Material& m) {
     w.materials.push_back(m);
     return int(w.materials.size()) - 1;
 }
 
-Material matte(const Vec3& colour) {
-    Material m;
+pips::Material matte(const Vec3& colour) {
+    pips::Material m;
     m.diffuse = colour;
     m.ambient = colour * 0.1f;
     return m;
@@ -38,16 +43,16 @@ World test_scene(bvh::BuildReport* report) {
     w.name = "test";
     const int light_tile = add_material(w, matte({0.75f, 0.75f, 0.72f}));
     const int dark_tile = add_material(w, matte({0.12f, 0.14f, 0.18f}));
-    Material red = matte({0.7f, 0.08f, 0.06f});
+    pips::Material red = matte({0.7f, 0.08f, 0.06f});
     red.specular = {0.3f, 0.3f, 0.3f};
     red.shininess = 0.4f;
     const int red_id = add_material(w, red);
-    Material mirror = matte({0.05f, 0.05f, 0.05f});
+    pips::Material mirror = matte({0.05f, 0.05f, 0.05f});
     mirror.specular = {0.85f, 0.85f, 0.85f};
     mirror.shininess = 0.9f;
     const int mirror_id = add_material(w, mirror);
     const int blue_id = add_material(w, matte({0.1f, 0.25f, 0.7f}));
-    Material gold = matte({0.6f, 0.45f, 0.1f});
+    pips::Material gold = matte({0.6f, 0.45f, 0.1f});
     gold.specular = {0.5f, 0.4f, 0.15f};
     gold.shininess = 0.6f;
     const int gold_id = add_material(w, gold);
@@ -70,24 +75,31 @@ World test_scene(bvh::BuildReport* report) {
     w.lights.push_back({{-5.0f, 4.0f, 2.0f}, {0.25f, 0.28f, 0.35f}});
     w.ambient_light = {1, 1, 1};
     w.background = {0.55f, 0.65f, 0.8f};
-    w.camera = Camera::look_at({0.5f, 2.6f, 6.5f}, {0.2f, 0.6f, 0.0f}, {0, 1, 0}, 0.785398f);
+    w.camera = pips::Camera::look_at({0.5f, 2.6f, 6.5f}, {0.2f, 0.6f, 0.0f}, {0, 1, 0}, 0.785398f);
     return build_world(std::move(w), {}, report);
 }
 
 } // namespace
 
 const std::vector<std::string>& builtin_names() {
-    static const std::vector<std::string> names = {"test"};
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n = {"test"};
+        for (const std::string& s : seed_scene_names()) n.push_back(s);
+        return n;
+    }();
     return names;
 }
 
 std::string builtin_summary(const std::string& name) {
     if (name == "test") return "four spheres on a checkered floor of 200 triangles, two lights";
-    return {};
+    return seed_scene_summary(name);
 }
 
 World builtin_scene(const std::string& name, bvh::BuildReport* report) {
     if (name == "test") return test_scene(report);
+    const auto& seeds = seed_scene_names();
+    if (std::find(seeds.begin(), seeds.end(), name) != seeds.end())
+        return compile_scene(seed_scene(name, texture_dir()), {}, report);
     std::string known;
     for (const std::string& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;
     throw Error("unknown scene '" + name + "' (built-in scenes: " + known + ")");

@@ -291,7 +291,6 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             const bool leaving = dot(hit.ng, ray.dir) > 0.0f; // from inside a solid, outward
             const Vec3 nrm = leaving ? -scratch.normal[i] : scratch.normal[i];
             const Vec3 face = leaving ? -hit.ng : hit.ng;
-            const Vec3 point = ray.at(hit.t);
             const Vec3 origin = offset_hit_point(ray, hit.t, face);
             const Vec3 view = normalize(-ray.dir);
             const float opaque = 1.0f - m.transparency;
