@@ -16,5 +16,8 @@ Run add_info(CLI::App& app);
 Run add_compare(CLI::App& app);
 Run add_card_art(CLI::App& app);
 Run add_cardgen(CLI::App& app);
+Run add_scenes(CLI::App& app);
+Run add_export(CLI::App& app);
+Run add_animate(CLI::App& app);
 
 } // namespace pips::cli

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
     add(pips::cli::add_compare);
     add(pips::cli::add_card_art);
     add(pips::cli::add_cardgen);
+    add(pips::cli::add_scenes);
+    add(pips::cli::add_export);
+    add(pips::cli::add_animate);
 
     try {
         app.parse(argc, argv);

@@ -189,7 +189,11 @@ public:
         c.position = eye;
         c.forward = stable_unit(at - eye);
         const Vec3 right = normalize(cross(c.forward, Vec3{0, 0, 1}));
-        c.up = stable_unit(cross(right, c.forward));
+        // The reader makes up perpendicular to forward and unit; start from a vector it leaves
+        // as it is, so the exported camera reads back bit for bit.
+        Vec3 up = cross(right, c.forward);
+        for (int i = 0; i < 8; ++i) up = normalize(up - c.forward * dot(up, c.forward));
+        c.up = up;
         c.height_angle = fov * kDegree;
         c.aspect_ratio = 4.0f / 3.0f;
         c.near_distance = 0.1f;
@@ -216,8 +220,14 @@ public:
         l.kind = LightKind::area;
         l.name = "arealight" + std::to_string(d.lights.size());
         l.colour = colour, l.intensity = 1.0f;
-        l.edge_u = u, l.edge_v = v;
-        l.corner = centre - l.edge_u * 0.5f - l.edge_v * 0.5f;
+        l.corner = centre - u * 0.5f - v * 0.5f;
+        // Edges that survive a trip through the .iv file (written as corner + edge, read back as
+        // the difference): a fixed point of e -> (corner + e) - corner.
+        const auto exact = [&](Vec3 e) {
+            for (int i = 0; i < 4; ++i) e = (l.corner + e) - l.corner;
+            return e;
+        };
+        l.edge_u = exact(u), l.edge_v = exact(v);
         d.lights.push_back(l);
     }
 
@@ -277,7 +287,7 @@ Description backlit_die(const std::filesystem::path& tex) {
     c.die(0, 0, 1, 0);
     // A small bright light straight behind the die, facing the camera, in the dark; a faint
     // fill from the front.
-    c.area_light({0, 5, 0.85f}, {0, -5, 0.85f}, 2.2f, kWhite * 2.5f);
+    c.area_light({0, 5, 1.2f}, {0, -5, 1.2f}, 2.2f, kWhite * 2.5f);
     c.point_light({-3, -8, 5}, kWhite, 0.05f);
     c.camera({0, -5.5f, 0.95f}, {0, 0, 0.8f}, 22);
     return c.d;
@@ -306,7 +316,7 @@ Description houseofcards(const std::filesystem::path& tex) {
                 {"8D", -1.5f, -1.2f, 40, true}, {"JS", 0.6f, 1.3f, -5, true},
                 {"", 1.8f, 0.2f, 70, false},    {"KH", -0.4f, -0.3f, 18, true},
                 {"AS", 0.3f, 0.2f, -12, true}};
-    for (const auto& p : pile) c.card(p.code, p.x, p.y, p.angle, p.up, 0.18f);
+    for (const auto& p : pile) c.card(p.code, p.x, p.y, p.angle, p.up, 0.12f);
     // A low warm key light raking across the pile (the machine marks catch it), a soft area
     // light above, and two boards off camera that cut the key light into shadow bands.
     c.point_light({-40, 6, 5}, kWarm, 0.55f);

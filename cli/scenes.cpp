@@ -1,0 +1,211 @@
+// pips scenes, pips export, pips animate: the seed's built-in scenes listed, written out as
+// editable files, and the bendcard animation rendered frame by frame.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <tbb/global_control.h>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/image/image_io.h"
+#include "core/render/render.h"
+#include "scene/builtin.h"
+#include "scene/card_textures.h"
+#include "scene/compile.h"
+#include "scene/iv_write.h"
+#include "scene/seed_scenes.h"
+
+extern char** environ;
+
+namespace pips::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Copies every texture the scene names into dir/textures and points the maps there.
+void localise_textures(scene::Description& d, const fs::path& dir) {
+    const fs::path textures = dir / "textures";
+    std::error_code ec;
+    fs::create_directories(textures, ec);
+    if (!fs::is_directory(textures))
+        throw Error(textures.string() + ": cannot create the texture folder");
+    for (scene::Material& m : d.materials)
+        for (scene::TextureMap& map : m.maps) {
+            if (map.path.empty()) continue;
+            const fs::path to = textures / fs::path(map.path).filename();
+            if (!fs::exists(to)) {
+                fs::copy_file(map.path, to, fs::copy_options::overwrite_existing, ec);
+                if (ec)
+                    throw Error("cannot copy '" + map.path + "' to '" + to.string() +
+                                "': " + ec.message());
+            }
+            map.path = to.string();
+        }
+}
+
+/// Where an executable is on PATH, or empty.
+std::string find_on_path(const std::string& exe) {
+    const char* path = std::getenv("PATH");
+    if (!path) return {};
+    std::string p = path;
+    std::size_t start = 0;
+    while (start <= p.size()) {
+        std::size_t end = p.find(':', start);
+        if (end == std::string::npos) end = p.size();
+        const fs::path candidate = fs::path(p.substr(start, end - start)) / exe;
+        std::error_code ec;
+        if (end > start && fs::exists(candidate, ec)) return candidate.string();
+        start = end + 1;
+    }
+    return {};
+}
+
+/// Runs argv[0] with the arguments (no shell); returns its exit status, or -1.
+int run_program(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
+    int status = 0;
+    if (waitpid(pid, &status, 0) < 0) return -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+struct ExportOptions {
+    std::string scene, dir;
+    bool quiet = false;
+};
+
+struct AnimateOptions {
+    std::string scene = "bendcard";
+    std::string dir;
+    int frames = scene::kBendcardFrames;
+    int width = 480, height = 360;
+    int spp_min = 1, spp_max = 16;
+    int threads = 0;
+    bool no_video = false;
+    bool quiet = false;
+};
+
+} // namespace
+
+Run add_scenes(CLI::App& app) {
+    CLI::App* cmd = app.add_subcommand("scenes", "List the built-in scenes");
+    (void)cmd;
+    return [] {
+        for (const std::string& name : scene::builtin_names())
+            std::cout << name << "  " << scene::builtin_summary(name) << "\n";
+        std::cout << "bendcard  (pips animate) " << scene::kBendcardFrames
+                  << " frames of one card bending and getting beaten up\n";
+        return 0;
+    };
+}
+
+Run add_export(CLI::App& app) {
+    auto o = std::make_shared<ExportOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "export", "Write a built-in seed scene as .iv, .csg and texture files into a folder");
+    cmd->add_option("scene", o->scene, "A seed scene (pips scenes lists them)")
+        ->required()
+        ->check(CLI::IsMember(scene::seed_scene_names()));
+    cmd->add_option("dir", o->dir, "Folder to write into (created if missing)")->required();
+    cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+    return [o] {
+        scene::Description d = scene::seed_scene(o->scene, scene::texture_dir());
+        const fs::path dir(o->dir);
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (!fs::is_directory(dir)) throw Error(o->dir + ": cannot create the output folder");
+        localise_textures(d, dir);
+        const fs::path iv = dir / (o->scene + ".iv");
+        scene::save_scene(d, iv);
+        if (!o->quiet) {
+            std::cout << iv.string() << "\n";
+            if (!d.csg_trees.empty()) std::cout << scene::csg_path_for(iv).string() << "\n";
+        }
+        return 0;
+    };
+}
+
+Run add_animate(CLI::App& app) {
+    auto o = std::make_shared<AnimateOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "animate", "Render the frames of the bendcard animation (and a video when ffmpeg is "
+                   "installed)");
+    cmd->add_option("scene", o->scene, "The animation")
+        ->check(CLI::IsMember({std::string("bendcard")}))
+        ->capture_default_str();
+    cmd->add_option("-o,--output", o->dir, "Folder for the frames (created if missing)")
+        ->required();
+    cmd->add_option("--frames", o->frames, "Frames")
+        ->check(CLI::Range(1, 10000))
+        ->capture_default_str();
+    cmd->add_option("-W,--width", o->width, "Frame width")
+        ->check(CLI::Range(1, 16384))
+        ->capture_default_str();
+    cmd->add_option("-H,--height", o->height, "Frame height")
+        ->check(CLI::Range(1, 16384))
+        ->capture_default_str();
+    cmd->add_option("--spp-min", o->spp_min, "Samples every pixel gets")->capture_default_str();
+    cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds")->capture_default_str();
+    cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    cmd->add_flag("--no-video", o->no_video, "Do not make bendcard.mp4 even if ffmpeg is there");
+    cmd->add_flag("-q,--quiet", o->quiet, "Print only the files written");
+    return [o] {
+        RenderSettings settings;
+        settings.sampling.width = o->width;
+        settings.sampling.height = o->height;
+        settings.sampling.spp_min = o->spp_min;
+        settings.sampling.spp_max = o->spp_max;
+        try {
+            check_adaptive_settings(settings.sampling);
+        } catch (const Error& e) {
+            throw CLI::ValidationError("animate", e.what());
+        }
+        const fs::path dir(o->dir);
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (!fs::is_directory(dir)) throw Error(o->dir + ": cannot create the output folder");
+        std::unique_ptr<tbb::global_control> limit;
+        if (o->threads > 0)
+            limit = std::make_unique<tbb::global_control>(
+                tbb::global_control::max_allowed_parallelism, std::size_t(o->threads));
+        const fs::path textures = scene::texture_dir();
+        for (int f = 0; f < o->frames; ++f) {
+            const World world = scene::compile_scene(scene::bendcard_frame(f, o->frames, textures));
+            RenderReport report;
+            const Image image = render(world, settings, &report);
+            char name[64];
+            std::snprintf(name, sizeof name, "bendcard_%04d.png", f);
+            const std::string path = (dir / name).string();
+            write_image(image, path);
+            std::cout << path << "\n";
+            if (!o->quiet)
+                std::fprintf(stderr, "pips animate: frame %d/%d, %.2f s, mean %.2f spp\n", f + 1,
+                             o->frames, report.seconds, report.mean_spp);
+        }
+        const std::string ffmpeg = o->no_video ? std::string() : find_on_path("ffmpeg");
+        if (!ffmpeg.empty()) {
+            const std::string video = (dir / "bendcard.mp4").string();
+            const int status =
+                run_program({ffmpeg, "-loglevel", "error", "-y", "-framerate", "12", "-i",
+                             (dir / "bendcard_%04d.png").string(), "-pix_fmt", "yuv420p", video});
+            if (status != 0) throw Error("ffmpeg failed (exit " + std::to_string(status) + ")");
+            std::cout << video << "\n";
+        } else if (!o->quiet && !o->no_video) {
+            std::fprintf(stderr, "pips animate: ffmpeg not found, frames only\n");
+        }
+        return 0;
+    };
+}
+
+} // namespace pips::cli
