@@ -46,6 +46,7 @@ struct RenderOptions {
     int shadow_samples = 9;
     int shadow_refine = 2;
     std::string fresnel = "none";
+    std::string texture_filter = "on";
     int threads = 0;
     std::vector<std::string> aovs;
     std::string preview;
@@ -150,6 +151,7 @@ int run_render(RenderOptions o) {
     settings.shadow_samples = o.shadow_samples;
     settings.shadow_refine = o.shadow_refine;
     settings.schlick = o.fresnel == "schlick";
+    settings.filter_textures = o.texture_filter == "on";
     settings.aovs = o.aovs;
     try {
         check_adaptive_settings(settings.sampling);
@@ -321,6 +323,11 @@ Run add_render(CLI::App& app) {
                     "Transparent surfaces: none (all refracts, as the seed) or schlick (Schlick's "
                     "Fresnel term sends part to the mirror ray)")
         ->check(CLI::IsMember({"none", "schlick"}))
+        ->capture_default_str();
+    cmd->add_option("--texture-filter", o->texture_filter,
+                    "on: texture lookups blend mip levels over each sample's share of the image "
+                    "(ray cones); off: the finest level only")
+        ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
     cmd->add_option("--cutoff", o->cutoff,
                     "No secondary ray whose weight is below this in every channel")

@@ -18,7 +18,7 @@ constexpr float kDegree = 0.0174532925f;
 constexpr float kClearance = 0.015f;
 /// World units of bump for a machine-mark height of 1: emboss a few hundredths of a millimetre
 /// deep, enough to catch a low light.
-constexpr float kMarksScale = 0.0015f;
+constexpr float kMarksScale = 0.003f;
 /// The dice's red plastic: what it filters light by is this scaled to a red of 1.
 const Vec3 kPlastic{0.8f, 0.16f, 0.12f};
 
@@ -370,8 +370,9 @@ Description twocards(const std::filesystem::path& tex) {
     c.table("wood.png", 40, 20, {0.6f, 0.4f, 0.25f});
     c.card("8S", -1.0f, 0.3f, 14, true, 0.22f);
     c.card("QD", 1.2f, -0.4f, -16, true, 0.22f);
-    // A low light from behind the cards: the marks and a broad highlight on the glossy stock.
-    c.point_light({4, 30, 5}, kWarm, 0.7f);
+    // A light where the cards mirror it toward the camera: a broad highlight on the glossy
+    // stock, broken up by the machine marks; a soft fill from the front.
+    c.point_light({-1.4f, 20, 14.5f}, kWarm, 0.6f);
     c.area_light({-6, -8, 18}, {0, 0, 0}, 5, kWhite * 0.35f);
     c.camera({1, -14, 10}, {0, 0.2f, 0}, 32);
     return c.d;

@@ -82,9 +82,9 @@ struct Batch {
         x.push_back(px), y.push_back(py), target.push_back(t);
     }
     /// Shades the batch and stores the colours; sums and counts are per pixel, row-major.
-    void shade(const ShadeSamples& shade_samples, double* sums, std::uint32_t* counts) {
+    void shade(const ShadeSamples& shade_samples, float cell, double* sums, std::uint32_t* counts) {
         colour.resize(x.size());
-        if (!x.empty()) shade_samples(x.data(), y.data(), x.size(), colour.data());
+        if (!x.empty()) shade_samples(x.data(), y.data(), x.size(), cell, colour.data());
         for (std::size_t i = 0; i < target.size(); ++i) {
             const Target& t = target[i];
             if (t.cell) t.cell->colour = colour[i];
@@ -160,7 +160,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         grid[0].y = jitter(0.0f, float(H), v);
         Batch b;
         b.add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
-        b.shade(shade, nullptr, nullptr);
+        b.shade(shade, float(1 << P), nullptr, nullptr);
         shaded = 1;
     }
     auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
@@ -200,7 +200,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 batch.add(c.x, c.y, {&c, 0, 0.0, {}});
             },
             [&](Batch& batch) {
-                batch.shade(shade, nullptr, nullptr);
+                batch.shade(shade, float(cell), nullptr, nullptr);
                 const std::uint64_t done = shaded += batch.x.size();
                 if (progress) progress(level, levels, done);
             });
@@ -345,7 +345,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                             }
                         }
                 }
-                batch.shade(shade, sum.data(), result.samples_in_pixel.data());
+                batch.shade(shade, csize, sum.data(), result.samples_in_pixel.data());
                 const std::uint64_t done = shaded += batch.x.size();
                 if (progress) progress(level, levels, done);
             },

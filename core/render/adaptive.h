@@ -42,8 +42,11 @@ void check_adaptive_settings(const AdaptiveSettings& settings);
 /// Shades n samples at image positions (x[i], y[i]) (pixels; (0, 0) the top-left corner) into
 /// out[i]. Called from several threads at once on disjoint batches, each ordered in 4x4 pixel
 /// blocks so that consecutive samples make coherent camera packets. For a deterministic image
-/// the colour must depend on the position only.
-using ShadeSamples = std::function<void(const float* x, const float* y, std::size_t n, Vec3* out)>;
+/// the colour must depend on the position (and cell) only. `cell` is the side, in pixels, of
+/// the regions the batch's samples are taken for (one per region; all of a batch share it): the
+/// shader may filter what a sample sees over that much of the image (texture level of detail).
+using ShadeSamples =
+    std::function<void(const float* x, const float* y, std::size_t n, float cell, Vec3* out)>;
 
 /// Called after each refinement level (0 .. levels - 1) with the image so far: the progressive
 /// preview, coarse to fine.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 
 #include <tbb/parallel_for.h>
 
@@ -82,16 +83,20 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
     // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
     // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
-    const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, Vec3* out) {
+    // Texture filtering: a sample stands for its region, but for at most a pixel (a sample
+    // kept from a coarse level ends up as one of the pixel's samples).
+    const float pixel_angle = 2.0f * std::tan(0.5f * world.camera.height_angle) / float(h);
+    const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, float cell,
+                                   Vec3* out) {
         RayStream camera;
         camera.reserve(n);
         for (std::size_t i = 0; i < n; ++i)
             camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
         WaveCounters counters;
-        shade_waves(world, camera,
-                    {settings.max_depth, settings.cutoff, settings.shadow_samples,
-                     settings.shadow_refine, settings.schlick},
-                    out, counters);
+        WaveSettings ws{settings.max_depth, settings.cutoff, settings.shadow_samples,
+                        settings.shadow_refine, settings.schlick};
+        if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
+        shade_waves(world, camera, ws, out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
         refraction += counters.refraction;

@@ -20,6 +20,10 @@ struct RenderSettings {
     int shadow_samples = 9;       ///< area lights: first shadow rays per point (a square)
     int shadow_refine = 2;        ///< penumbra: refine^2 times as many more; 1 turns it off
     bool schlick = false;         ///< Schlick's Fresnel term on transparent surfaces (WaveSettings)
+    /// Filter texture lookups over each sample's share of the image (mip levels by ray cones);
+    /// off: every lookup reads the finest level (point-sampled textures, aliasing left to the
+    /// sampler).
+    bool filter_textures = true;
     /// Extra channels: "spp" (samples per pixel), and from each pixel's centre ray "depth",
     /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
     /// primitive tests).

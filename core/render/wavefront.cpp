@@ -33,10 +33,11 @@ struct Wave {
     RayStream rays;
     std::vector<std::uint32_t> owner;
     std::vector<Vec3> weight;
+    std::vector<float> cone; ///< width of the ray's cone at its origin (world units)
 
-    void clear() { rays.clear(), owner.clear(), weight.clear(); }
-    void push(const Ray& r, std::uint32_t o, const Vec3& w) {
-        rays.push(r), owner.push_back(o), weight.push_back(w);
+    void clear() { rays.clear(), owner.clear(), weight.clear(), cone.clear(); }
+    void push(const Ray& r, std::uint32_t o, const Vec3& w, float c = 0.0f) {
+        rays.push(r), owner.push_back(o), weight.push_back(w), cone.push_back(c);
     }
 };
 
@@ -224,7 +225,9 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
 
 /// The material and shading normal of every hit of a wave: smooth normals one ray at a time,
 /// then the texture maps of all mapped hits together, W lanes per gather.
-void surfaces(const World& world, const RayStream& rays, const HitStream& hits, Scratch& sc) {
+void surfaces(const World& world, const Wave& wave, float spread, const HitStream& hits,
+              Scratch& sc) {
+    const RayStream& rays = wave.rays;
     const std::size_t n = rays.size();
     sc.material.assign(n, nullptr);
     sc.normal.resize(n);
@@ -237,10 +240,18 @@ void surfaces(const World& world, const RayStream& rays, const HitStream& hits, 
         hit.ng = {hits.ngx[i], hits.ngy[i], hits.ngz[i]};
         const int m = world.material_of(hit);
         const bool mapped = world.mapped(m);
-        const SurfacePoint sp = surface_point(world.surfaces, hit, rays.ray(i).at(hit.t), mapped);
+        const Ray ray = rays.ray(i);
+        const SurfacePoint sp = surface_point(world.surfaces, hit, ray.at(hit.t), mapped);
         sc.normal[i] = sp.ns;
         sc.material[i] = &world.materials[std::size_t(m)];
-        if (mapped) sc.mapped.push(std::uint32_t(m), sp), sc.mapped_of.push_back(std::uint32_t(i));
+        if (!mapped) continue;
+        // The ray cone's width here, widened for the slant of the surface (the geometric mean
+        // of the footprint ellipse's axes).
+        const float len = length(ray.dir);
+        const float width = wave.cone[i] + spread * hit.t * len;
+        const float slant = std::fabs(dot(ray.dir, hit.ng)) / len;
+        sc.mapped.push(std::uint32_t(m), sp, width / std::sqrt(std::fmax(slant, 1e-4f)));
+        sc.mapped_of.push_back(std::uint32_t(i));
     }
     if (sc.mapped.size() == 0) return;
     apply_maps<W>(world.materials, world.material_maps, sc.mapped);
@@ -270,7 +281,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
     for (int depth = 0; depth <= max_depth && wave.rays.size() > 0; ++depth) {
         area_points.clear();
         world.geometry.intersect(wave.rays, hits);
-        surfaces(world, wave.rays, hits, scratch);
+        surfaces(world, wave, settings.cone_spread, hits, scratch);
         for (Wave& s : scratch.shadow) s.clear();
         Wave& next = scratch.next;
         next.clear();
@@ -313,6 +324,8 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 if (opaque > 0.0f) scratch.shadow[j].push(to_light, wave.owner[i], wl * seen);
             }
             if (depth >= max_depth) continue;
+            // Secondary rays go on with the cone's width here (flat surfaces keep its spread).
+            const float cone = wave.cone[i] + settings.cone_spread * hit.t * length(ray.dir);
             Vec3 mirror = w * m.mirror_weight();
             if (m.transparency > 0.0f) {
                 // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.
@@ -330,12 +343,13 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                     mirror += wt; // total internal reflection
                 } else if (max_component(wt) > settings.cutoff) {
                     next.push(Ray{offset_hit_point(ray, hit.t, -face), t, 0.0f, kInf},
-                              wave.owner[i], wt);
+                              wave.owner[i], wt, cone);
                     ++counters.refraction;
                 }
             }
             if (max_component(mirror) > settings.cutoff) {
-                next.push(Ray{origin, reflect(ray.dir, nrm), 0.0f, kInf}, wave.owner[i], mirror);
+                next.push(Ray{origin, reflect(ray.dir, nrm), 0.0f, kInf}, wave.owner[i], mirror,
+                          cone);
                 ++counters.reflection;
             }
         }

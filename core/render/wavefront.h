@@ -32,6 +32,11 @@ struct WaveSettings {
     /// Schlick's Fresnel term; off (the seed's look): all of it refracts, barring total internal
     /// reflection.
     bool schlick = false;
+    /// Texture filtering: each camera ray stands for a cone whose width grows by this much per
+    /// unit of distance (radians: the angle a sample's share of the image subtends); texture
+    /// lookups blend the mip levels that width covers. 0: the finest level, unfiltered.
+    /// Reflected and refracted rays carry the cone on from where they start.
+    float cone_spread = 0.0f;
 };
 
 /// Shades the rays of `camera` (n = camera.size()) into out[0 .. n). A hit's colour is its

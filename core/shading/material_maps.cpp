@@ -18,12 +18,13 @@ Vec3 bumped_normal(const Vec3& n, const Vec3& dpds, const Vec3& dpdt, float dhds
 
 void MapBatch::clear() {
     material.clear(), s.clear(), t.clear(), dpds.clear(), dpdt.clear(), normal.clear();
-    result.clear();
+    footprint.clear(), result.clear();
 }
 
-void MapBatch::push(std::uint32_t m, const SurfacePoint& sp) {
+void MapBatch::push(std::uint32_t m, const SurfacePoint& sp, float width) {
     material.push_back(m), s.push_back(sp.s), t.push_back(sp.t);
     dpds.push_back(sp.dpds), dpdt.push_back(sp.dpdt), normal.push_back(sp.ns);
+    footprint.push_back(width);
 }
 
 namespace {
@@ -71,16 +72,62 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                         same |= 1u << l;
                 }
                 pending &= ~same;
-                const vbool<K> active = lane_mask<K>(same);
                 const Texture& tex = *lead.texture;
-                if (ts == TextureSlot::bump) {
-                    const TextureGradient<K> gr = sample_gradient<K>(tex, s, t, lead.wrap, active);
-                    store_unaligned(r, gr.ds), store_unaligned(g, gr.dt);
-                } else if (ts <= TextureSlot::specular) {
-                    const TextureRgb<K> c = sample_rgb<K>(tex, s, t, lead.wrap, active);
-                    store_unaligned(r, c.r), store_unaligned(g, c.g), store_unaligned(b, c.b);
-                } else {
-                    store_unaligned(r, sample_scalar<K>(tex, s, t, lead.wrap, active));
+                // Each lane's mip level and the weight of the next one up.
+                alignas(64) float frac[K] = {};
+                int level[K] = {};
+                const int top = tex.levels() - 1;
+                for (std::uint32_t p = same; p; p &= p - 1) {
+                    const int l = std::countr_zero(p);
+                    const std::size_t i = base + std::size_t(l);
+                    const float area = length(cross(batch.dpds[i], batch.dpdt[i]));
+                    const float texels =
+                        area > 0.0f ? batch.footprint[i] *
+                                          std::sqrt(float(tex.width()) * float(tex.height()) / area)
+                                    : 0.0f;
+                    const float lod = texels > 1.0f ? std::log2(texels) : 0.0f;
+                    if (!(lod < float(top))) {
+                        level[l] = top;
+                    } else {
+                        level[l] = int(lod);
+                        frac[l] = lod - float(level[l]);
+                    }
+                }
+                // One lookup per kind of slot, into r, g, b (bump: value, d/ds, d/dt).
+                const auto lookup = [&](const Texture& at, vbool<K> lanes, float* x, float* y,
+                                        float* z) {
+                    if (ts == TextureSlot::bump) {
+                        const TextureGradient<K> gr =
+                            sample_gradient<K>(at, s, t, lead.wrap, lanes);
+                        store_unaligned(x, gr.ds), store_unaligned(y, gr.dt);
+                    } else if (ts <= TextureSlot::specular) {
+                        const TextureRgb<K> c = sample_rgb<K>(at, s, t, lead.wrap, lanes);
+                        store_unaligned(x, c.r), store_unaligned(y, c.g), store_unaligned(z, c.b);
+                    } else {
+                        store_unaligned(x, sample_scalar<K>(at, s, t, lead.wrap, lanes));
+                    }
+                };
+                for (std::uint32_t todo = same; todo;) {
+                    const int lv = level[std::countr_zero(todo)];
+                    std::uint32_t at_level = 0, blend = 0;
+                    for (std::uint32_t p = todo; p; p &= p - 1) {
+                        const int l = std::countr_zero(p);
+                        if (level[l] != lv) continue;
+                        at_level |= 1u << l;
+                        if (frac[l] > 0.0f) blend |= 1u << l;
+                    }
+                    todo &= ~at_level;
+                    alignas(64) float r0[K] = {}, g0[K] = {}, b0[K] = {};
+                    lookup(tex.level(lv), lane_mask<K>(at_level), r0, g0, b0);
+                    alignas(64) float r1[K] = {}, g1[K] = {}, b1[K] = {};
+                    if (blend) lookup(tex.level(lv + 1), lane_mask<K>(blend), r1, g1, b1);
+                    for (std::uint32_t p = at_level; p; p &= p - 1) {
+                        const int l = std::countr_zero(p);
+                        const float f = frac[l];
+                        r[l] = f > 0.0f ? r0[l] + f * (r1[l] - r0[l]) : r0[l];
+                        g[l] = f > 0.0f ? g0[l] + f * (g1[l] - g0[l]) : g0[l];
+                        b[l] = f > 0.0f ? b0[l] + f * (b1[l] - b0[l]) : b0[l];
+                    }
                 }
                 for (std::uint32_t p = same; p; p &= p - 1) {
                     const int l = std::countr_zero(p);

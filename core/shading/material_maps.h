@@ -54,6 +54,9 @@ struct MapBatch {
     std::vector<std::uint32_t> material;
     std::vector<float> s, t;
     std::vector<Vec3> dpds, dpdt;
+    /// Width of the ray's footprint on the surface (world units; 0: none, the finest level):
+    /// picks the mip level, see apply_maps.
+    std::vector<float> footprint;
     /// In: the shading normal; out: bumped where the material has a bump map.
     std::vector<Vec3> normal;
     /// Out: the material with every mapped property replaced or modulated.
@@ -61,11 +64,14 @@ struct MapBatch {
 
     std::size_t size() const { return material.size(); }
     void clear();
-    void push(std::uint32_t m, const SurfacePoint& sp);
+    void push(std::uint32_t m, const SurfacePoint& sp, float footprint = 0.0f);
 };
 
 /// Fills batch.result (and bumps batch.normal) from `materials` and their `maps`, K lanes at a
-/// time: for each slot and each run of K points, one gather per texture the run's lanes use.
+/// time: for each slot and each run of K points, one gather per texture (and mip level) the
+/// run's lanes use. A point's level of detail is log2 of its footprint in texels,
+/// footprint * sqrt(width * height / |dP/ds x dP/dt|); lookups blend the two mip levels around
+/// it (trilinear), and a footprint of 0 (or under a texel) reads level 0 alone, bilinearly.
 /// maps[i] belongs to materials[i]; every batch material index must be < maps.size().
 template <int K>
 void apply_maps(const std::vector<Material>& materials, const std::vector<MaterialMaps>& maps,

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/image/image.h"
@@ -56,10 +57,21 @@ public:
         return plane(c)[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
     }
 
+    /// The mip pyramid: level 0 is this texture, each next level half the size on each axis
+    /// (rounded down, at least 1), every texel the mean of the 2 x 2 texels below it (an odd last
+    /// row or column is left out), down to 1 x 1. For filtered lookups (docs/textures.md,
+    /// "Filtering").
+    int levels() const { return 1 + int(mips_.size()); }
+    const Texture& level(int l) const { return l <= 0 ? *this : *mips_[std::size_t(l - 1)]; }
+
 private:
+    Texture(int width, int height, std::vector<std::vector<float>> planes);
+    void build_mips();
+
     int width_ = 0;
     int height_ = 0;
     std::vector<std::vector<float>> planes_;
+    std::vector<std::shared_ptr<const Texture>> mips_;
 };
 
 /// A sampled colour: one RGB triple per lane.

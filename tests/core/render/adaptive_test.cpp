@@ -21,7 +21,7 @@ namespace {
 /// A shader from a function of the position.
 template <class F>
 ShadeSamples shader(F f) {
-    return [f](const float* x, const float* y, std::size_t n, Vec3* out) {
+    return [f](const float* x, const float* y, std::size_t n, float, Vec3* out) {
         for (std::size_t i = 0; i < n; ++i) out[i] = f(x[i], y[i]);
     };
 }
@@ -124,7 +124,7 @@ TEST_CASE("samples lie in the image, one per region, with the first kept", "[ren
     std::mutex m;
     std::vector<std::pair<float, float>> seen;
     const AdaptiveResult r = render_adaptive(
-        settings(w, h, 4, 4), [&](const float* x, const float* y, std::size_t n, Vec3* out) {
+        settings(w, h, 4, 4), [&](const float* x, const float* y, std::size_t n, float, Vec3* out) {
             const std::lock_guard lock(m);
             for (std::size_t i = 0; i < n; ++i) {
                 seen.emplace_back(x[i], y[i]);

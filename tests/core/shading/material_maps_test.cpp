@@ -112,8 +112,10 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
         SurfacePoint sp = at(u(rng), u(rng));
         sp.dpds = {1, 0.2f, 0}, sp.dpdt = {0.1f, 1, 0.3f};
         const std::uint32_t m = std::uint32_t(rng() % 4);
-        packet.push(m, sp);
-        lanes.push(m, sp);
+        // Footprints from none to many texels: lanes on several mip levels at once.
+        const float footprint = i % 5 == 0 ? 0.0f : std::exp2(u(rng) * 4.0f - 6.0f);
+        packet.push(m, sp, footprint);
+        lanes.push(m, sp, footprint);
     }
     apply_maps<W>(materials, maps, packet);
     apply_maps<1>(materials, maps, lanes);
@@ -130,4 +132,50 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
         }
         CHECK(p.transparency == Approx(l.transparency).margin(1e-6));
     }
+}
+
+TEST_CASE("mip levels average 2 x 2 texels down to one", "[shading][maps][mip]") {
+    Image img(4, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) img.pixel(x, y)[0] = float(x + 4 * y);
+    const Texture tex(img, TextureKind::scalar);
+    REQUIRE(tex.levels() == 3);
+    CHECK(tex.level(1).width() == 2);
+    CHECK(tex.level(2).width() == 1);
+    // Plane rows run bottom up: texel (0, 0) of level 0 is the picture's bottom-left, 12.
+    CHECK(tex.level(1).texel(0, 0, 0) == Approx((12 + 13 + 8 + 9) / 4.0f));
+    CHECK(tex.level(2).texel(0, 0, 0) == Approx(7.5f)); // the mean of 0 .. 15
+    Image odd(5, 1);
+    const Texture t5(odd, TextureKind::scalar);
+    CHECK(t5.levels() == 3); // 5, 2, 1
+}
+
+TEST_CASE("a footprint picks the mip level: fine checks blur to grey", "[shading][maps][mip]") {
+    // 64 x 64 texels alternating 0 and 1: any footprint of a texel or more averages them.
+    Image img(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int k = 0; k < 3; ++k) img.pixel(x, y)[k] = float((x + y) % 2);
+    std::vector<Material> materials(1);
+    std::vector<MaterialMaps> maps(1);
+    maps[0][TextureSlot::diffuse] = {
+        std::make_shared<const Texture>(img, TextureKind::colour), false, {}};
+    // dP/ds, dP/dt unit: a footprint of 1/64 world units is one texel.
+    const float texel = 1.0f / 64.0f;
+    MapBatch batch;
+    batch.push(0, at(4.5f * texel, 0.5f * texel), 0.0f);         // no footprint: texel (4, 0), 1
+    batch.push(0, at(4.5f * texel, 0.5f * texel), 0.5f * texel); // under a texel: the same
+    batch.push(0, at(0.37f, 0.61f), 2.0f * texel);               // level 1: all 0.5
+    batch.push(0, at(0.37f, 0.61f), 64.0f * texel);              // the 1 x 1 level
+    batch.push(0, at(0.37f, 0.61f), 1000.0f);                    // beyond it: the same
+    apply_maps<W>(materials, maps, batch);
+    CHECK(batch.result[0].diffuse.x == Approx(1.0f));
+    CHECK(batch.result[1].diffuse.x == Approx(1.0f));
+    for (int i = 2; i < 5; ++i) CHECK(batch.result[std::size_t(i)].diffuse.x == Approx(0.5f));
+    // Between levels the two around the footprint blend: 1.5 texels is half way from level 0
+    // (at a texel centre: 1) to level 1 (0.5).
+    MapBatch between;
+    between.push(0, at(4.5f * texel, 0.5f * texel), std::sqrt(2.0f) * texel);
+    apply_maps<1>(materials, maps, between);
+    CHECK(between.result[0].diffuse.x == Approx(0.75f));
 }
