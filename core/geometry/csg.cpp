@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/geometry/box.h"
 #include "core/geometry/cylinder.h"
@@ -58,7 +59,9 @@ bool apply(Op op, bool a, bool b) {
     }
 }
 
-Spans analytic_spans(const Leaf& leaf, std::int32_t index, const Ray& ray) {
+} // namespace
+
+ShapeSpan<1> analytic_span(const Leaf& leaf, const Ray& ray) {
     Ray o;
     o.org = transform_point<1>(leaf.world_to_object, ray.org);
     o.dir = transform_vector<1>(leaf.world_to_object, ray.dir);
@@ -76,6 +79,19 @@ Spans analytic_spans(const Leaf& leaf, std::int32_t index, const Ray& ray) {
         s = intersect_box<1>(o, leaf.half_size);
         break;
     }
+    return s;
+}
+
+Vec3 analytic_normal(const Leaf& leaf, const Ray& ray, bool exit) {
+    const ShapeSpan<1> s = analytic_span(leaf, ray);
+    if (!(s.hit && s.t0 < s.t1)) return {0, 0, 0};
+    return transform_normal<1>(leaf.world_to_object, exit ? s.n1 : s.n0);
+}
+
+namespace {
+
+Spans analytic_spans(const Leaf& leaf, std::int32_t index, const Ray& ray) {
+    const ShapeSpan<1> s = analytic_span(leaf, ray);
     Spans out;
     // Half-open spans: a tangent touch (t0 == t1) encloses nothing.
     if (s.hit && s.t0 < s.t1) {
@@ -118,6 +134,15 @@ std::int32_t Tree::add_leaf(Leaf leaf) {
     static constexpr PrimKind kSource[] = {PrimKind::sphere, PrimKind::cylinder, PrimKind::box,
                                            PrimKind::triangle, PrimKind::triangle};
     leaf.source_kind = kSource[int(leaf.kind)];
+    // The SoA copy of the leaves' boxes grows 16 entries at a time; unused entries stay empty
+    // boxes (lo > hi), which the sweep rejects.
+    const std::size_t i = leaves_.size();
+    if (i % 16 == 0)
+        for (int f = 0; f < 6; ++f) leaf_box_[f].resize(i + 16, f < 3 ? kInf : -kInf);
+    for (int k = 0; k < 3; ++k) {
+        leaf_box_[k][i] = leaf.bounds.lo[k];
+        leaf_box_[k + 3][i] = leaf.bounds.hi[k];
+    }
     leaves_.push_back(std::move(leaf));
     Node n;
     n.op = Op::leaf;
@@ -304,6 +329,127 @@ Spans evaluate(const Tree& tree, std::int32_t node, const Ray& ray) {
     return combine(n.op, a, b);
 }
 
+void reachable1(const Tree& tree, const Ray& ray, std::uint8_t* reach) {
+    using F = vfloat<W>;
+    const std::size_t nl = tree.leaves().size();
+    // The leaf sweep: W leaves' boxes at a time against the one segment, the same quotients and
+    // widening as segment_meets (a quotient that is NaN leaves the interval as it was).
+    std::uint32_t met_small[64];
+    std::unique_ptr<std::uint32_t[]> met_big;
+    const std::size_t groups = (nl + W - 1) / W;
+    std::uint32_t* met =
+        groups <= 64 ? met_small : (met_big.reset(new std::uint32_t[groups]), met_big.get());
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t first = g * W;
+        F t0(ray.tmin), t1(ray.tmax);
+        vbool<W> ok = F(0.0f) == F(0.0f);
+        for (int k = 0; k < 3; ++k) {
+            const F lo = load_unaligned<W>(tree.leaf_box(k) + first);
+            const F hi = load_unaligned<W>(tree.leaf_box(k + 3) + first);
+            const float o = ray.org[k], d = ray.dir[k];
+            ok = ok & (lo <= hi);
+            if (d == 0.0f) {
+                ok = ok & (lo <= F(o)) & (F(o) <= hi);
+                continue;
+            }
+            const F a = (lo - F(o)) / F(d), c = (hi - F(o)) / F(d);
+            F near = min(a, c), far = max(a, c);
+            near = near - abs(near) * F(4e-7f);
+            far = far + abs(far) * F(4e-7f);
+            t0 = select(near > t0, near, t0);
+            t1 = select(far < t1, far, t1);
+        }
+        met[g] = movemask(ok & (t0 <= t1));
+    }
+    const std::vector<Node>& nodes = tree.nodes();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const Node& n = nodes[i];
+        switch (n.op) {
+        case Op::leaf:
+            reach[i] = std::uint8_t((met[std::size_t(n.a) / W] >> (std::size_t(n.a) % W)) & 1u);
+            break;
+        case Op::unite:
+            reach[i] = reach[n.a] | reach[n.b];
+            break;
+        case Op::subtract:
+            reach[i] = reach[n.a];
+            break;
+        default:
+            reach[i] = (reach[n.a] & reach[n.b]) && segment_meets(n.bounds, ray);
+            break;
+        }
+    }
+}
+
+namespace {
+
+/// evaluate() over the reachable nodes only: a difference or union whose right operand is out
+/// of reach is its left operand, a union whose left operand is out of reach its right one.
+Spans evaluate_reachable(const Tree& tree, std::int32_t node, const Ray& ray,
+                         const std::uint8_t* reach, EvalCounters* counters) {
+    for (;;) {
+        const Node& n = tree.nodes()[std::size_t(node)];
+        if (!reach[node]) return {};
+        if (n.op == Op::leaf) {
+            if (counters) ++counters->leaf_tests;
+            return leaf_spans(tree.leaves()[std::size_t(n.a)], n.a, ray);
+        }
+        if (n.op != Op::intersect && !reach[n.b]) {
+            node = n.a;
+            continue;
+        }
+        if (n.op == Op::unite && !reach[n.a]) {
+            node = n.b;
+            continue;
+        }
+        break;
+    }
+    const Node& n = tree.nodes()[std::size_t(node)];
+    Spans a = evaluate_reachable(tree, n.a, ray, reach, counters);
+    const bool a_empty = a.spans.empty() && a.points.empty();
+    if (a_empty && n.op != Op::unite) return {};
+    Spans b = evaluate_reachable(tree, n.b, ray, reach, counters);
+    if (b.spans.empty() && b.points.empty() && n.op != Op::intersect) return a;
+    if (a_empty) return b; // a union with nothing
+    if (counters) ++counters->combines;
+    return combine(n.op, a, b);
+}
+
+/// The node-bounds evaluator of evaluate(), counting.
+Spans evaluate_counted(const Tree& tree, std::int32_t node, const Ray& ray,
+                       EvalCounters& counters) {
+    const Node& n = tree.nodes()[std::size_t(node)];
+    if (!segment_meets(n.bounds, ray)) return {};
+    if (n.op == Op::leaf) {
+        ++counters.leaf_tests;
+        return leaf_spans(tree.leaves()[std::size_t(n.a)], n.a, ray);
+    }
+    Spans a = evaluate_counted(tree, n.a, ray, counters);
+    const bool a_empty = a.spans.empty() && a.points.empty();
+    if (a_empty && n.op != Op::unite) return {};
+    Spans b = evaluate_counted(tree, n.b, ray, counters);
+    if (b.spans.empty() && b.points.empty() && n.op != Op::intersect) return a;
+    ++counters.combines;
+    return combine(n.op, a, b);
+}
+
+/// The root's spans by the tree's culling mode.
+Spans evaluate_root(const Tree& tree, const Ray& ray, EvalCounters* counters) {
+    if (tree.culling() == Culling::node_bounds)
+        return counters ? evaluate_counted(tree, tree.root(), ray, *counters)
+                        : evaluate(tree, tree.root(), ray);
+    // The root's box first: a ray that misses the whole tree needs no sweep.
+    if (!segment_meets(tree.bounds(), ray)) return {};
+    std::uint8_t small[512];
+    std::unique_ptr<std::uint8_t[]> big;
+    const std::size_t nn = tree.nodes().size();
+    std::uint8_t* reach = nn <= 512 ? small : (big.reset(new std::uint8_t[nn]), big.get());
+    reachable1(tree, ray, reach);
+    return evaluate_reachable(tree, tree.root(), ray, reach, counters);
+}
+
+} // namespace
+
 CsgHit first_boundary(const Spans& s, float tmin, float tmax) {
     CsgHit h;
     h.at.t = kInf;
@@ -331,16 +477,16 @@ CsgHit first_boundary(const Spans& s, float tmin, float tmax) {
     return h;
 }
 
-CsgHit intersect1(const Tree& tree, const Ray& ray) {
+CsgHit intersect1(const Tree& tree, const Ray& ray, EvalCounters* counters) {
     if (tree.nodes().empty() || !finite_rays<1>(ray)) return {};
-    CsgHit h = first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax);
+    CsgHit h = first_boundary(evaluate_root(tree, ray, counters), ray.tmin, ray.tmax);
     if (h.hit) h.at.n = normalize(h.at.n);
     return h;
 }
 
-bool occluded1(const Tree& tree, const Ray& ray) {
+bool occluded1(const Tree& tree, const Ray& ray, EvalCounters* counters) {
     if (tree.nodes().empty() || !finite_rays<1>(ray)) return false;
-    return first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax).hit;
+    return first_boundary(evaluate_root(tree, ray, counters), ray.tmin, ray.tmax).hit;
 }
 
 bool contains(const Tree& tree, std::int32_t node, const Vec3& p) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/geometry/hit.h"
+#include "core/geometry/shape_span.h"
 #include "core/geometry/shapes.h"
 #include "core/math/aabb.h"
 #include "core/math/ray.h"
@@ -34,6 +35,22 @@ struct Leaf {
     /// within the leaf. Callers point it at their per-kind material lists (Tree::set_source).
     PrimKind source_kind = PrimKind::sphere;
     std::int32_t source_prim = 0;
+};
+
+/// How an evaluation skips the subtrees a ray's segment [tmin, tmax] cannot reach (docs/csg.md).
+/// node_bounds: each node's box is slab-tested when the evaluation reaches it. leaf_bounds: the
+/// ray is tested against every leaf's box in one SIMD sweep before the evaluation, a node is
+/// reachable when the leaves it needs are (any leaf for a union, the left operand's for a
+/// difference, both operands' and its own box for an intersection), and the evaluation walks
+/// only reachable nodes. Both give identical results (the skipped parts have no boundary in
+/// the segment); they differ in cost.
+enum class Culling : std::int32_t { node_bounds = 0, leaf_bounds = 1 };
+
+/// Work done by one evaluation, for benchmarks (pass a pointer to count, null to not).
+struct EvalCounters {
+    std::uint64_t leaf_tests = 0;        ///< leaves intersected, counted per ray (lane)
+    std::uint64_t packet_leaf_tests = 0; ///< leaves intersected by a packet kernel, per packet
+    std::uint64_t combines = 0;          ///< operator sweeps run (per ray, or per packet)
 };
 
 /// A node is a leaf (index into Tree::leaves) or an operator over two nodes.
@@ -93,6 +110,12 @@ public:
     std::int32_t root() const { return root_ >= 0 ? root_ : std::int32_t(nodes_.size()) - 1; }
     const std::vector<Node>& nodes() const { return nodes_; }
     const std::vector<Leaf>& leaves() const { return leaves_; }
+    /// The leaves' bounds in SoA (lo x, y, z, hi x, y, z), padded with empty boxes to a
+    /// multiple of 16 entries, for the leaf_bounds sweep.
+    const float* leaf_box(int field) const { return leaf_box_[field].data(); }
+
+    void set_culling(Culling c) { culling_ = c; }
+    Culling culling() const { return culling_; }
     AABB bounds() const { return nodes_.empty() ? AABB{} : nodes_[std::size_t(root())].bounds; }
     std::int32_t depth() const { return nodes_.empty() ? 0 : nodes_[std::size_t(root())].depth; }
 
@@ -102,11 +125,19 @@ private:
 
     std::vector<Node> nodes_;
     std::vector<Leaf> leaves_;
+    std::vector<float> leaf_box_[6];
     std::int32_t root_ = -1;
+    Culling culling_ = Culling::leaf_bounds;
 };
 
 /// The spans of one leaf along the ray's whole line (its tmin and tmax are ignored).
 Spans leaf_spans(const Leaf& leaf, std::int32_t leaf_index, const Ray& ray);
+
+/// The span of an analytic leaf (sphere, cylinder, box) along the ray's whole line, in object
+/// space (t along the world ray), and the world normal (not normalised) at its entry or exit:
+/// the numbers leaf_spans reports, without building a Spans; zero when the span is empty.
+ShapeSpan<1> analytic_span(const Leaf& leaf, const Ray& ray);
+Vec3 analytic_normal(const Leaf& leaf, const Ray& ray, bool exit);
 
 /// Combines the results of two operands: volumes pointwise by op (subtracted boundaries get
 /// their normals flipped); surface hits of an operand are kept where the other operand's volume
@@ -122,9 +153,14 @@ Spans evaluate(const Tree& tree, std::int32_t node, const Ray& ray);
 
 /// Closest boundary of the tree's volume (or surviving surface hit) in (ray.tmin, ray.tmax].
 /// Non-finite rays (origin, direction, tmin; NaN tmax) and zero directions hit nothing.
-CsgHit intersect1(const Tree& tree, const Ray& ray);
+/// The tree's culling mode decides how subtrees are skipped; counters, if given, are added to.
+CsgHit intersect1(const Tree& tree, const Ray& ray, EvalCounters* counters = nullptr);
 /// Whether any such boundary lies in (ray.tmin, ray.tmax]; interior leaf boundaries never count.
-bool occluded1(const Tree& tree, const Ray& ray);
+bool occluded1(const Tree& tree, const Ray& ray, EvalCounters* counters = nullptr);
+
+/// Which nodes the ray's segment can reach under Culling::leaf_bounds: reach[i] is 1 or 0 for
+/// node i, for every node of the tree (reach holds tree.nodes().size() entries).
+void reachable1(const Tree& tree, const Ray& ray, std::uint8_t* reach);
 
 /// The first boundary of already evaluated spans in (tmin, tmax] (normal not yet normalised).
 CsgHit first_boundary(const Spans& s, float tmin, float tmax);

@@ -3,20 +3,20 @@
 // per lane in SoA. Lanes whose lists would overflow are traced again by the scalar evaluator
 // (csg::intersect1 / occluded1, the oracle), so a result is never silently truncated.
 
+#include <bit>
 #include <cstdint>
+#include <memory>
 
-#include "core/geometry/box.h"
 #include "core/geometry/csg.h"
-#include "core/geometry/cylinder.h"
-#include "core/geometry/sphere.h"
-#include "core/geometry/triangle.h"
+#include "core/geometry/csg_list.h"
 
 namespace pips::csg {
 
 /// Spans (and surface hits) per lane per node of the packet evaluator.
 inline constexpr int kSpanCapacity = 8;
-/// Trees deeper than this are traced one lane at a time by the scalar evaluator: the packet
-/// evaluator keeps two lists per level on the stack (about 9 KB per level at K = 16).
+/// Lanes that need operator sweeps nested deeper than this are traced by the scalar evaluator:
+/// the packet evaluator keeps two lists per nested sweep on the stack (about 9 KB each at
+/// K = 16). Nodes whose result is one operand's (settle) cost no nesting.
 inline constexpr int kMaxPacketDepth = 48;
 
 template <int K>
@@ -29,246 +29,6 @@ struct CsgHitK {
 };
 
 namespace packet {
-
-/// One boundary reference: code = leaf * 4 + end * 2 + flipped (end: 0 the leaf's entry, 1 its
-/// exit; flipped: the normal is negated), prim the primitive within the leaf.
-template <int K, int C>
-struct List {
-    vfloat<K> t0[C], t1[C];
-    vint<K> c0[C], c1[C], p0[C], p1[C];
-    vint<K> n = vint<K>(0);
-    vfloat<K> pt[C];
-    vint<K> pc[C], pp[C];
-    vint<K> np = vint<K>(0);
-    vbool<K> overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
-};
-
-template <int K>
-inline vbool<K> slot_is(const vint<K>& idx, int c) {
-    return float_mask(idx == vint<K>(c));
-}
-template <int K, int C>
-inline vfloat<K> fetch(const vfloat<K> (&a)[C], const vint<K>& idx) {
-    vfloat<K> v(0.0f);
-    for (int c = 0; c < C; ++c) v = select(slot_is<K>(idx, c), a[c], v);
-    return v;
-}
-template <int K, int C>
-inline vint<K> fetch(const vint<K> (&a)[C], const vint<K>& idx) {
-    vint<K> v(0);
-    for (int c = 0; c < C; ++c) v = select(slot_is<K>(idx, c), a[c], v);
-    return v;
-}
-template <int K, int C, class V>
-inline void put(V (&a)[C], const vint<K>& idx, const vbool<K>& m, const V& value) {
-    for (int c = 0; c < C; ++c) a[c] = select(m & slot_is<K>(idx, c), value, a[c]);
-}
-template <int K>
-inline vint<K> bump(const vint<K>& n, const vbool<K>& m) {
-    return select(m, n + vint<K>(1), n);
-}
-/// m toggled in the lanes of t (xor spelled out for every mask kind).
-template <int K>
-inline vbool<K> flip_where(const vbool<K>& m, const vbool<K>& t) {
-    return (m & !t) | (t & !m);
-}
-template <int K>
-inline vbool<K> less(const vint<K>& a, const vint<K>& b) {
-    return float_mask(a < b);
-}
-
-/// Appends a span to the lanes m; lanes already full overflow instead.
-template <int K, int C>
-inline void push_span(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t0, const vint<K>& c0,
-                      const vint<K>& p0, const vfloat<K>& t1, const vint<K>& c1,
-                      const vint<K>& p1) {
-    const vbool<K> full = float_mask(l.n == vint<K>(C));
-    l.overflow = l.overflow | (m & full);
-    const vbool<K> w = m & !full;
-    put<K, C>(l.t0, l.n, w, t0), put<K, C>(l.c0, l.n, w, c0), put<K, C>(l.p0, l.n, w, p0);
-    put<K, C>(l.t1, l.n, w, t1), put<K, C>(l.c1, l.n, w, c1), put<K, C>(l.p1, l.n, w, p1);
-    l.n = bump<K>(l.n, w);
-}
-template <int K, int C>
-inline void push_point(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t, const vint<K>& code,
-                       const vint<K>& prim) {
-    const vbool<K> full = float_mask(l.np == vint<K>(C));
-    l.overflow = l.overflow | (m & full);
-    const vbool<K> w = m & !full;
-    put<K, C>(l.pt, l.np, w, t), put<K, C>(l.pc, l.np, w, code), put<K, C>(l.pp, l.np, w, prim);
-    l.np = bump<K>(l.np, w);
-}
-
-/// Whether t lies in one of each lane's half-open spans.
-template <int K, int C>
-inline vbool<K> inside(const List<K, C>& l, const vfloat<K>& t) {
-    vbool<K> in = t > t; // all false, NaN-free
-    for (int c = 0; c < C; ++c)
-        in = in | (less<K>(vint<K>(c), l.n) & (l.t0[c] <= t) & (t < l.t1[c]));
-    return in;
-}
-
-template <int K, int C>
-inline void clear(List<K, C>& l) {
-    l.n = vint<K>(0), l.np = vint<K>(0);
-    l.overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
-}
-
-template <int K, int C>
-void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const vbool<K>& active,
-               List<K, C>& out) {
-    using F = vfloat<K>;
-    using I = vint<K>;
-    clear(out);
-    const I entry(index * 4), exit(index * 4 + 2);
-    if (leaf.kind != LeafKind::mesh && leaf.kind != LeafKind::surface) {
-        RayK<K> o;
-        o.org = transform_point<K>(leaf.world_to_object, ray.org);
-        o.dir = transform_vector<K>(leaf.world_to_object, ray.dir);
-        o.tmin = F(-kInf);
-        o.tmax = F(kInf);
-        ShapeSpan<K> s;
-        if (leaf.kind == LeafKind::sphere)
-            s = intersect_sphere<K>(o, {0, 0, 0}, leaf.radius);
-        else if (leaf.kind == LeafKind::cylinder)
-            s = intersect_cylinder<K>(o, leaf.radius, leaf.height);
-        else
-            s = intersect_box<K>(o, leaf.half_size);
-        push_span(out, active & s.hit & (s.t0 < s.t1), s.t0, entry, I(0), s.t1, exit, I(0));
-        return;
-    }
-    TriangleRay<K> tri(ray);
-    tri.tmin = F(-kInf);
-    tri.tmax = F(kInf);
-    if (leaf.kind == LeafKind::surface) {
-        for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
-            const TriangleInput& t = leaf.triangles[i];
-            const TriangleHit<K> h = intersect_triangle<K>(tri, active, t.v0, t.v1, t.v2);
-            const vbool<K> m = h.hit & is_finite(h.t);
-            if (any(m)) push_point(out, m, h.t, entry, I(std::int32_t(i)));
-        }
-        return;
-    }
-    // A closed mesh: crossings insertion-sorted by t (stable, so ties stay in triangle order),
-    // then paired by the side they cross from, as leaf_spans does.
-    constexpr int X = 2 * C;
-    F xt[X], xs[X];
-    I xp[X];
-    for (int c = 0; c < X; ++c) xt[c] = F(0.0f), xs[c] = F(0.0f), xp[c] = I(0);
-    I count(0);
-    vbool<K> overflow = out.overflow;
-    for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
-        const TriangleInput& t = leaf.triangles[i];
-        const TriangleHit<K> h = intersect_triangle<K>(tri, active, t.v0, t.v1, t.v2);
-        vbool<K> m = h.hit & is_finite(h.t);
-        if (none(m)) continue;
-        const vbool<K> full = float_mask(count == I(X));
-        overflow = overflow | (m & full);
-        m = m & !full;
-        const Vec3 ng = cross(t.v1 - t.v0, t.v2 - t.v0);
-        const F s = dot(Vec3v<K>(ng), ray.dir); // as leaf_spans: dot(n, dir)
-        vbool<K> placed = !m;
-        for (int c = X - 1; c >= 0; --c) {
-            const vbool<K> live = m & float_mask(I(c) <= count) & !placed;
-            if (c > 0) {
-                const vbool<K> shift = live & (xt[c - 1] > h.t);
-                xt[c] = select(shift, xt[c - 1], xt[c]);
-                xs[c] = select(shift, xs[c - 1], xs[c]);
-                xp[c] = select(shift, xp[c - 1], xp[c]);
-                const vbool<K> here = live & !shift;
-                xt[c] = select(here, h.t, xt[c]);
-                xs[c] = select(here, s, xs[c]);
-                xp[c] = select(here, I(std::int32_t(i)), xp[c]);
-                placed = placed | here;
-            } else {
-                xt[0] = select(live, h.t, xt[0]);
-                xs[0] = select(live, s, xs[0]);
-                xp[0] = select(live, I(std::int32_t(i)), xp[0]);
-            }
-        }
-        count = bump<K>(count, m);
-    }
-    out.overflow = overflow;
-    vbool<K> in = F(0.0f) > F(0.0f);
-    F et(0.0f);
-    I ep(0);
-    for (int c = 0; c < X; ++c) {
-        const vbool<K> live = less<K>(I(c), count);
-        if (none(live)) break;
-        const vbool<K> enter = live & (xs[c] < F(0.0f)) & !in;
-        const vbool<K> leave = live & (xs[c] > F(0.0f)) & in;
-        et = select(enter, xt[c], et);
-        ep = select(enter, xp[c], ep);
-        push_span(out, leave & (et < xt[c]), et, entry, ep, xt[c], exit, xp[c]);
-        in = (in | enter) & !leave;
-    }
-}
-
-template <int K, int C>
-void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
-    using F = vfloat<K>;
-    using I = vint<K>;
-    clear(out);
-    out.overflow = a.overflow | b.overflow;
-    const I na = a.n + a.n, nb = b.n + b.n;
-    I ia(0), ib(0);
-    const vbool<K> none_mask = F(0.0f) > F(0.0f);
-    vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask;
-    F et(0.0f);
-    I ec(0), ep(0);
-    const F inf(kInf);
-    for (;;) {
-        const vbool<K> has_a = less<K>(ia, na), has_b = less<K>(ib, nb);
-        if (none(has_a | has_b)) break;
-        // The next event of each operand: slot i / 2, its exit when i is odd.
-        const I sa = ia >> 1, sb = ib >> 1;
-        const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
-        const F ta = select(has_a, select(xa, fetch<K, C>(a.t1, sa), fetch<K, C>(a.t0, sa)), inf);
-        const F tb = select(has_b, select(xb, fetch<K, C>(b.t1, sb), fetch<K, C>(b.t0, sb)), inf);
-        const F t = min(ta, tb);
-        const vbool<K> at_a = has_a & (ta == t), at_b = has_b & (tb == t);
-        in_a = flip_where<K>(in_a, at_a);
-        in_b = flip_where<K>(in_b, at_b);
-        ia = bump<K>(ia, at_a);
-        ib = bump<K>(ib, at_b);
-        vbool<K> now;
-        if (op == Op::unite)
-            now = in_a | in_b;
-        else if (op == Op::subtract)
-            now = in_a & !in_b;
-        else
-            now = in_a & in_b;
-        const vbool<K> change = (has_a | has_b) & ((now & !in) | (in & !now));
-        if (none(change)) continue;
-        // The left operand's boundary wins ties; the right one's flips under subtraction.
-        const I ca = select(xa, fetch<K, C>(a.c1, sa), fetch<K, C>(a.c0, sa));
-        const I pa = select(xa, fetch<K, C>(a.p1, sa), fetch<K, C>(a.p0, sa));
-        I cb = select(xb, fetch<K, C>(b.c1, sb), fetch<K, C>(b.c0, sb));
-        const I pb = select(xb, fetch<K, C>(b.p1, sb), fetch<K, C>(b.p0, sb));
-        if (op == Op::subtract) cb = cb + I(1) - (cb & I(1)) - (cb & I(1));
-        const I code = select(at_a, ca, cb), prim = select(at_a, pa, pb);
-        const vbool<K> enter = change & now, leave = change & !now;
-        et = select(enter, t, et);
-        ec = select(enter, code, ec);
-        ep = select(enter, prim, ep);
-        push_span(out, leave, et, ec, ep, t, code, prim);
-        in = now;
-    }
-    const bool keep_inside = op == Op::intersect;
-    for (int c = 0; c < C; ++c) {
-        const vbool<K> live = less<K>(I(c), a.np);
-        if (none(live)) break;
-        const vbool<K> ins = inside(b, a.pt[c]);
-        push_point(out, live & (keep_inside ? ins : !ins), a.pt[c], a.pc[c], a.pp[c]);
-    }
-    if (op == Op::subtract) return;
-    for (int c = 0; c < C; ++c) {
-        const vbool<K> live = less<K>(I(c), b.np);
-        if (none(live)) break;
-        const vbool<K> ins = inside(a, b.pt[c]);
-        push_point(out, live & (keep_inside ? ins : !ins), b.pt[c], b.pc[c], b.pp[c]);
-    }
-}
 
 /// The lanes whose segment [tmin, tmax] meets the box (as the scalar skip test, lane by lane).
 template <int K>
@@ -291,25 +51,321 @@ vbool<K> segment_meets(const AABB& b, const RayK<K>& ray) {
     return ok & (t0 <= t1);
 }
 
+/// What one packet evaluation needs besides the node: the rays, how subtrees are culled (reach
+/// holds each node's reachable lanes under Culling::leaf_bounds; null: node bounds) and counters.
+template <int K>
+struct Walk {
+    const Tree& tree;
+    const RayK<K>& ray;
+    const std::uint32_t* reach;
+    EvalCounters* counters;
+
+    vbool<K> reach_of(std::int32_t node, const vbool<K>& active) const {
+        return active & (reach ? lane_mask<K>(reach[node])
+                               : segment_meets<K>(tree.nodes()[std::size_t(node)].bounds, ray));
+    }
+};
+
+/// The lanes of every node that the lanes' segments reach under Culling::leaf_bounds, as
+/// scalar reachable1 decides it for one ray: leaf boxes slab-tested, then one pass over the
+/// nodes in the order they were made (operands first).
+template <int K>
+void reachable(const Tree& tree, const RayK<K>& ray, std::uint32_t active, std::uint32_t* reach) {
+    using F = vfloat<K>;
+    // The leaf boxes are slab-tested with the direction's reciprocals (one division per axis,
+    // not six per box) and twice segment_meets' widening, to cover the extra rounding of the
+    // product: never a box that segment_meets would meet is missed. Lanes whose direction has a
+    // component so small that its reciprocal overflows send the packet to segment_meets.
+    F inv[3];
+    vbool<K> flat[3], exact = F(0.0f) == F(0.0f);
+    for (int k = 0; k < 3; ++k) {
+        flat[k] = ray.dir[k] == F(0.0f);
+        inv[k] = F(1.0f) / ray.dir[k];
+        exact = exact & (flat[k] | is_finite(inv[k]));
+    }
+    const bool fast = all(exact);
+    auto leaf_meets = [&](const AABB& b) -> vbool<K> {
+        if (!fast) return segment_meets<K>(b, ray);
+        vbool<K> ok = F(0.0f) == F(0.0f);
+        F t0 = ray.tmin, t1 = ray.tmax;
+        for (int k = 0; k < 3; ++k) {
+            const F o = ray.org[k], lo(b.lo[k]), hi(b.hi[k]);
+            ok = ok & !(flat[k] & ((o < lo) | (o > hi)));
+            const F a = (lo - o) * inv[k], c = (hi - o) * inv[k];
+            F near = min(a, c), far = max(a, c);
+            near = near - abs(near) * F(8e-7f);
+            far = far + abs(far) * F(8e-7f);
+            t0 = select(flat[k], t0, max(near, t0));
+            t1 = select(flat[k], t1, min(far, t1));
+        }
+        return ok & (t0 <= t1);
+    };
+    // First the whole packet against W leaves at a time, by interval arithmetic over the
+    // active lanes' origins and reciprocals (an empty result means no lane meets the box); only
+    // the leaves that pass are tested lane by lane. Needs finite reciprocals on every lane.
+    const std::size_t nl = tree.leaves().size(), groups = (nl + W - 1) / W;
+    std::uint32_t pass_small[16];
+    std::unique_ptr<std::uint32_t[]> pass_big;
+    std::uint32_t* pass =
+        groups <= 16 ? pass_small : (pass_big.reset(new std::uint32_t[groups]), pass_big.get());
+    const vbool<K> on = lane_mask<K>(active);
+    bool beam = fast;
+    for (int k = 0; k < 3; ++k) beam = beam && none(on & flat[k]);
+    if (beam) {
+        using L = vfloat<W>;
+        float omin[3], omax[3], imin[3], imax[3];
+        for (int k = 0; k < 3; ++k) {
+            omin[k] = reduce_min(select(on, ray.org[k], F(kInf)));
+            omax[k] = reduce_max(select(on, ray.org[k], F(-kInf)));
+            imin[k] = reduce_min(select(on, inv[k], F(kInf)));
+            imax[k] = reduce_max(select(on, inv[k], F(-kInf)));
+        }
+        const float tmin = reduce_min(select(on, ray.tmin, F(kInf)));
+        const float tmax = reduce_max(select(on, ray.tmax, F(-kInf)));
+        for (std::size_t g = 0; g < groups; ++g) {
+            L enter(tmin), leave(tmax);
+            vbool<W> ok = L(0.0f) == L(0.0f);
+            for (int k = 0; k < 3; ++k) {
+                const L lo = load_unaligned<W>(tree.leaf_box(k) + g * W);
+                const L hi = load_unaligned<W>(tree.leaf_box(k + 3) + g * W);
+                ok = ok & (lo <= hi);
+                const L d[4] = {lo - L(omax[k]), lo - L(omin[k]), hi - L(omax[k]), hi - L(omin[k])};
+                L near(kInf), far(-kInf);
+                for (const L& x : d) {
+                    const L p = x * L(imin[k]), q = x * L(imax[k]);
+                    near = min(near, min(p, q));
+                    far = max(far, max(p, q));
+                }
+                enter = max(enter, near - abs(near) * L(8e-7f));
+                leave = min(leave, far + abs(far) * L(8e-7f));
+            }
+            pass[g] = movemask(ok & (enter <= leave));
+        }
+    } else {
+        for (std::size_t g = 0; g < groups; ++g) pass[g] = ~0u;
+    }
+    const std::vector<Node>& nodes = tree.nodes();
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+        const Node& n = nodes[i];
+        switch (n.op) {
+        case Op::leaf: {
+            const std::size_t l = std::size_t(n.a);
+            reach[i] = ((pass[l / W] >> (l % W)) & 1u) && !n.bounds.is_empty()
+                           ? active & movemask(leaf_meets(n.bounds))
+                           : 0u;
+            break;
+        }
+        case Op::unite:
+            reach[i] = reach[n.a] | reach[n.b];
+            break;
+        case Op::subtract:
+            reach[i] = reach[n.a];
+            break;
+        default: {
+            const std::uint32_t both = reach[n.a] & reach[n.b];
+            reach[i] = both ? both & movemask(segment_meets<K>(n.bounds, ray)) : 0u;
+            break;
+        }
+        }
+    }
+}
+
+/// Walks down from node while its result is one operand's for every active lane: a difference
+/// or union whose right operand no lane reaches is its left operand, a union whose left operand
+/// no lane reaches its right one. Returns the node that needs evaluating (-1: none, no lane
+/// reaches anything), with active narrowed to the lanes that reach it and, for a union, ra / rb
+/// the lanes reaching each operand (for a difference rb only). tested: active already holds
+/// only lanes that reach node.
+template <int K>
+std::int32_t settle(const Walk<K>& w, std::int32_t node, vbool<K>& active, bool tested,
+                    vbool<K>& ra, vbool<K>& rb) {
+    for (;;) {
+        const Node& n = w.tree.nodes()[std::size_t(node)];
+        if (!tested) active = w.reach_of(node, active);
+        if (none(active)) return -1;
+        if (n.op == Op::leaf || n.op == Op::intersect) return node;
+        rb = w.reach_of(n.b, active);
+        if (none(rb)) {
+            node = n.a, tested = false;
+            continue;
+        }
+        if (n.op == Op::unite) {
+            ra = w.reach_of(n.a, active);
+            if (none(ra)) {
+                node = n.b, active = rb, tested = true;
+                continue;
+            }
+        }
+        return node;
+    }
+}
+
 template <int K, int C>
-void evaluate(const Tree& tree, std::int32_t node, const RayK<K>& ray, vbool<K> active,
-              List<K, C>& out) {
-    const Node& n = tree.nodes()[std::size_t(node)];
-    active = active & segment_meets<K>(n.bounds, ray);
-    if (none(active)) {
+void evaluate(const Walk<K>& w, std::int32_t node, vbool<K> active, bool tested, List<K, C>& out,
+              int level);
+
+/// Both operands of operator node n for the lanes active (ra, rb from settle). The right
+/// operand of a difference or intersection only for lanes whose left one is not empty.
+template <int K, int C>
+void evaluate_operands(const Walk<K>& w, const Node& n, const vbool<K>& active, const vbool<K>& ra,
+                       const vbool<K>& rb, List<K, C>& a, List<K, C>& b, int level) {
+    if (n.op == Op::unite) {
+        evaluate<K, C>(w, n.a, ra, true, a, level);
+        evaluate<K, C>(w, n.b, rb, true, b, level);
+        return;
+    }
+    evaluate<K, C>(w, n.a, active, false, a, level);
+    const vbool<K> a_some = float_mask((a.n > vint<K>(0)) | (a.np > vint<K>(0))) | a.overflow;
+    if (n.op == Op::subtract)
+        evaluate<K, C>(w, n.b, rb & a_some, true, b, level);
+    else
+        evaluate<K, C>(w, n.b, active & a_some, false, b, level);
+}
+
+template <int K>
+void count_leaf(const Walk<K>& w, const vbool<K>& active) {
+    if (!w.counters) return;
+    w.counters->leaf_tests += std::uint64_t(count(active));
+    ++w.counters->packet_leaf_tests;
+}
+
+/// The spans of node for the lanes active. Nested operator sweeps deeper than kMaxPacketDepth
+/// mark their lanes as overflowing (they are traced again by the scalar evaluator).
+template <int K, int C>
+void evaluate(const Walk<K>& w, std::int32_t node, vbool<K> active, bool tested, List<K, C>& out,
+              int level) {
+    vbool<K> ra = active, rb = active;
+    node = settle<K>(w, node, active, tested, ra, rb);
+    if (node < 0) {
         clear(out);
         return;
     }
+    const Node& n = w.tree.nodes()[std::size_t(node)];
     if (n.op == Op::leaf) {
-        leaf_list<K, C>(tree.leaves()[std::size_t(n.a)], n.a, ray, active, out);
+        count_leaf<K>(w, active);
+        leaf_list<K, C>(w.tree.leaves()[std::size_t(n.a)], n.a, w.ray, active, out);
+        return;
+    }
+    if (level >= kMaxPacketDepth) {
+        clear(out);
+        out.overflow = active;
         return;
     }
     List<K, C> a, b;
-    evaluate<K, C>(tree, n.a, ray, active, a);
-    const vbool<K> a_some = float_mask((a.n > vint<K>(0)) | (a.np > vint<K>(0))) | a.overflow;
-    evaluate<K, C>(tree, n.b, ray, n.op == Op::unite ? active : (active & a_some), b);
+    evaluate_operands<K, C>(w, n, active, ra, rb, a, b, level + 1);
+    if (w.counters) ++w.counters->combines;
     combine<K, C>(n.op, a, b, out);
 }
+
+/// Whether a list has a span end or surface hit in (tmin, tmax].
+template <int K, int C>
+vbool<K> any_in(const List<K, C>& l, const vfloat<K>& tmin, const vfloat<K>& tmax) {
+    vbool<K> hit = tmin > tmin;
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> slot = less<K>(vint<K>(c), l.n);
+        if (none(slot)) break;
+        hit = hit | (slot & (((l.t0[c] > tmin) & (l.t0[c] <= tmax)) |
+                             ((l.t1[c] > tmin) & (l.t1[c] <= tmax))));
+    }
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> slot = less<K>(vint<K>(c), l.np);
+        if (none(slot)) break;
+        hit = hit | (slot & (l.pt[c] > tmin) & (l.pt[c] <= tmax));
+    }
+    return hit;
+}
+
+/// The sweep of combine() for the root of an any-hit query: it writes no list, only whether
+/// the combined state changes at some t in (tmin, tmax] (or a surface hit survives there), and
+/// a lane stops at its first such change or once its events pass tmax.
+template <int K, int C>
+vbool<K> combine_any(Op op, const List<K, C>& a, const List<K, C>& b, const vfloat<K>& tmin,
+                     const vfloat<K>& tmax) {
+    using F = vfloat<K>;
+    using I = vint<K>;
+    const I na = a.n + a.n, nb = b.n + b.n;
+    const int ua = slots_used<K, C>(a.n), ub = slots_used<K, C>(b.n);
+    I ia(0), ib(0);
+    const vbool<K> none_mask = F(0.0f) > F(0.0f);
+    vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask, hit = none_mask, done = none_mask;
+    const F inf(kInf);
+    for (;;) {
+        const vbool<K> has_a = less<K>(ia, na) & !done, has_b = less<K>(ib, nb) & !done;
+        const vbool<K> has = has_a | has_b;
+        if (none(has)) break;
+        const I sa = ia >> 1, sb = ib >> 1;
+        const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
+        const F ta =
+            select(has_a, select(xa, fetch<K, C>(a.t1, sa, ua), fetch<K, C>(a.t0, sa, ua)), inf);
+        const F tb =
+            select(has_b, select(xb, fetch<K, C>(b.t1, sb, ub), fetch<K, C>(b.t0, sb, ub)), inf);
+        const F t = min(ta, tb);
+        const vbool<K> at_a = has_a & (ta == t), at_b = has_b & (tb == t);
+        in_a = flip_where<K>(in_a, at_a);
+        in_b = flip_where<K>(in_b, at_b);
+        ia = bump<K>(ia, at_a);
+        ib = bump<K>(ib, at_b);
+        vbool<K> now;
+        if (op == Op::unite)
+            now = in_a | in_b;
+        else if (op == Op::subtract)
+            now = in_a & !in_b;
+        else
+            now = in_a & in_b;
+        const vbool<K> change = has & ((now & !in) | (in & !now));
+        hit = hit | (change & (t > tmin) & (t <= tmax));
+        done = hit | (has & (t > tmax));
+        in = now;
+    }
+    const bool keep_inside = op == Op::intersect;
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> live = less<K>(vint<K>(c), a.np) & !hit;
+        if (none(live)) break;
+        const vbool<K> ins = inside(b, a.pt[c]);
+        hit = hit | (live & (keep_inside ? ins : !ins) & (a.pt[c] > tmin) & (a.pt[c] <= tmax));
+    }
+    if (op == Op::subtract) return hit;
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> live = less<K>(vint<K>(c), b.np) & !hit;
+        if (none(live)) break;
+        const vbool<K> ins = inside(a, b.pt[c]);
+        hit = hit | (live & (keep_inside ? ins : !ins) & (b.pt[c] > tmin) & (b.pt[c] <= tmax));
+    }
+    return hit;
+}
+
+/// Whether the tree's volume has a boundary in each lane's (tmin, tmax]; lanes whose lists
+/// overflow are added to overflow (their answer is not to be trusted).
+template <int K, int C>
+vbool<K> evaluate_any(const Walk<K>& w, std::int32_t node, vbool<K> active, vbool<K>& overflow) {
+    vbool<K> ra = active, rb = active;
+    node = settle<K>(w, node, active, false, ra, rb);
+    if (node < 0) return active & !active;
+    const Node& n = w.tree.nodes()[std::size_t(node)];
+    List<K, C> a, b;
+    if (n.op == Op::leaf) {
+        count_leaf<K>(w, active);
+        leaf_list<K, C>(w.tree.leaves()[std::size_t(n.a)], n.a, w.ray, active, a);
+        overflow = overflow | a.overflow;
+        return any_in<K, C>(a, w.ray.tmin, w.ray.tmax);
+    }
+    evaluate_operands<K, C>(w, n, active, ra, rb, a, b, 1);
+    overflow = overflow | a.overflow | b.overflow;
+    if (w.counters) ++w.counters->combines;
+    return combine_any<K, C>(n.op, a, b, w.ray.tmin, w.ray.tmax);
+}
+
+/// Node lane bits on the stack for small trees.
+struct ReachBuffer {
+    std::uint32_t small[256];
+    std::unique_ptr<std::uint32_t[]> big;
+
+    std::uint32_t* get(std::size_t n) {
+        if (n <= 256) return small;
+        big.reset(new std::uint32_t[n]);
+        return big.get();
+    }
+};
 
 /// The scalar normal of a boundary reference on one lane's ray.
 inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t prim,
@@ -320,8 +376,7 @@ inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t pr
         const TriangleInput& t = l.triangles[std::size_t(prim)];
         n = cross(t.v1 - t.v0, t.v2 - t.v0);
     } else {
-        const Spans s = leaf_spans(l, code >> 2, ray);
-        n = s.spans.empty() ? Vec3{0, 0, 0} : ((code & 2) ? s.spans[0].out.n : s.spans[0].in.n);
+        n = analytic_normal(l, ray, (code & 2) != 0);
     }
     return (code & 1) ? -n : n;
 }
@@ -331,7 +386,8 @@ inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t pr
 /// Closest hit of K rays; inactive lanes are misses. C is the per-lane capacity (small values
 /// are for testing the fallback).
 template <int K, int C = kSpanCapacity>
-CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& active) {
+CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& active,
+                     EvalCounters* counters = nullptr) {
     using F = vfloat<K>;
     using I = vint<K>;
     CsgHitK<K> h;
@@ -343,12 +399,18 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     const vbool<K> live = active & finite_rays<K>(ray);
     if (tree.nodes().empty() || none(live)) return h;
     packet::List<K, C> l;
-    if (tree.depth() > kMaxPacketDepth) {
-        packet::clear(l);
-        l.overflow = live;
-    } else {
-        packet::evaluate<K, C>(tree, tree.root(), ray, live, l);
+    packet::ReachBuffer buffer;
+    std::uint32_t* reach = nullptr;
+    if (tree.culling() == Culling::leaf_bounds) {
+        const std::uint32_t bits = movemask(live & packet::segment_meets<K>(tree.bounds(), ray));
+        reach = buffer.get(tree.nodes().size());
+        if (bits)
+            packet::reachable<K>(tree, ray, bits, reach);
+        else
+            reach[tree.root()] = 0;
     }
+    const packet::Walk<K> walk{tree, ray, reach, counters};
+    packet::evaluate<K, C>(walk, tree.root(), live, false, l, 0);
     // First span boundary in (tmin, tmax], then surface hits: lower (leaf, prim) wins ties.
     I code(-1), prim(-1);
     vbool<K> found = h.hit;
@@ -385,22 +447,46 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     h.prim = select(h.hit, prim, I(-1));
     h.t = select(h.hit, h.t, F(kInf));
     h.scalar_fallback = live & l.overflow;
-    // Normals for the lanes that hit, and the overflowing lanes, one ray at a time.
     const std::uint32_t hits = movemask(h.hit), redo = movemask(h.scalar_fallback);
     if (!(hits | redo)) return h;
+    // Normals of analytic leaves K lanes at a time, one hit leaf after another (the scalar
+    // leaf kernel's numbers lane by lane); triangles' and overflowing lanes one ray at a time.
+    alignas(64) std::int32_t cd[K];
+    store(cd, code);
+    std::uint32_t todo = hits, one_by_one = redo;
+    Vec3v<K> normal{F(0.0f), F(0.0f), F(0.0f)};
+    while (todo) {
+        const std::int32_t leaf = cd[std::countr_zero(todo)] >> 2;
+        const std::uint32_t same = todo & movemask(float_mask((code >> 2) == I(leaf)));
+        todo &= ~same;
+        const Leaf& l = tree.leaves()[std::size_t(leaf)];
+        if (l.kind == LeafKind::mesh || l.kind == LeafKind::surface) {
+            one_by_one |= same;
+            continue;
+        }
+        const ShapeSpan<K> s = packet::analytic_span_k<K>(l, ray);
+        const vbool<K> exit = float_mask((code & I(2)) == I(2));
+        const vbool<K> flip = float_mask((code & I(1)) == I(1));
+        Vec3v<K> m = transform_normal<K>(l.world_to_object, select(exit, s.n1, s.n0));
+        m = select(flip, -m, m);
+        normal = select(lane_mask<K>(same), normalize(m), normal);
+    }
+    h.n = normal;
+    if (!one_by_one) return h;
     Ray rays[K];
     split_rays<K>(ray, rays);
     alignas(64) float t[K], nx[K], ny[K], nz[K];
-    alignas(64) std::int32_t lf[K], pr[K], cd[K];
-    store(t, h.t), store(lf, h.leaf), store(pr, h.prim), store(cd, code);
+    alignas(64) std::int32_t lf[K], pr[K];
+    store(t, h.t), store(lf, h.leaf), store(pr, h.prim);
+    store(nx, normal.x), store(ny, normal.y), store(nz, normal.z);
     std::uint32_t hit_bits = hits;
     for (int i = 0; i < K; ++i) {
-        nx[i] = ny[i] = nz[i] = 0.0f;
+        if (!(one_by_one >> i & 1)) continue;
         if (hits >> i & 1) {
             const Vec3 n = normalize(packet::boundary_normal(tree, cd[i], pr[i], rays[i]));
             nx[i] = n.x, ny[i] = n.y, nz[i] = n.z;
         } else if (redo >> i & 1) {
-            const CsgHit s = intersect1(tree, rays[i]);
+            const CsgHit s = intersect1(tree, rays[i], counters);
             if (s.hit) {
                 t[i] = s.at.t, lf[i] = s.at.leaf, pr[i] = s.at.prim;
                 nx[i] = s.at.n.x, ny[i] = s.at.n.y, nz[i] = s.at.n.z;
@@ -414,11 +500,35 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     return h;
 }
 
-/// Any hit of K rays in (tmin, tmax]; interior leaf boundaries never count.
+/// Any hit of K rays in (tmin, tmax]; interior leaf boundaries never count. The operands of
+/// the topmost sweep are evaluated in full; that sweep stops per lane at the first change of
+/// the combined state in the interval, and no normal is computed.
 template <int K, int C = kSpanCapacity>
-vbool<K> occluded(const Tree& tree, const RayK<K>& ray, const vbool<K>& active) {
-    const CsgHitK<K> h = intersect<K, C>(tree, ray, active);
-    return h.hit;
+vbool<K> occluded(const Tree& tree, const RayK<K>& ray, const vbool<K>& active,
+                  EvalCounters* counters = nullptr) {
+    const vbool<K> live = active & finite_rays<K>(ray);
+    if (tree.nodes().empty() || none(live)) return live & !live;
+    packet::ReachBuffer buffer;
+    std::uint32_t* reach = nullptr;
+    if (tree.culling() == Culling::leaf_bounds) {
+        const std::uint32_t bits = movemask(live & packet::segment_meets<K>(tree.bounds(), ray));
+        reach = buffer.get(tree.nodes().size());
+        if (bits)
+            packet::reachable<K>(tree, ray, bits, reach);
+        else
+            reach[tree.root()] = 0;
+    }
+    const packet::Walk<K> walk{tree, ray, reach, counters};
+    vbool<K> overflow = live & !live;
+    vbool<K> hit = live & packet::evaluate_any<K, C>(walk, tree.root(), live, overflow);
+    const std::uint32_t redo = movemask(live & overflow);
+    if (!redo) return hit;
+    std::uint32_t bits = movemask(hit & !overflow);
+    Ray rays[K];
+    split_rays<K>(ray, rays);
+    for (int i = 0; i < K; ++i)
+        if ((redo >> i & 1) && occluded1(tree, rays[i], counters)) bits |= 1u << i;
+    return lane_mask<K>(bits);
 }
 
 } // namespace pips::csg

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "core/geometry/csg_die.h"
 #include "core/geometry/csg_packet.h"
 #include "tests/support/widths.h"
 
@@ -230,7 +231,8 @@ TEMPLATE_LIST_TEST_CASE("csg packets: non-finite lanes and the card corner", "[g
     CHECK(inside > 0);
 }
 
-TEMPLATE_LIST_TEST_CASE("csg packets: trees deeper than the packet limit run on the scalar path",
+TEMPLATE_LIST_TEST_CASE("csg packets: sweeps nested deeper than the packet limit run on the "
+                        "scalar path",
                         "[geometry][csg]", PacketWidths) {
     constexpr int K = TestType::value;
     // A left-deep chain of 100 unions of small spheres along x: depth 100.
@@ -239,9 +241,129 @@ TEMPLATE_LIST_TEST_CASE("csg packets: trees deeper than the packet limit run on 
     for (int i = 1; i < 100; ++i)
         node = tree.unite(node, tree.sphere({Affine::translate({float(i), 0, 0}), 0.3f}));
     REQUIRE(tree.depth() == 100);
-    Ray rays[16];
-    for (int l = 0; l < 16; ++l)
-        rays[l] = {{float(l) * 6.0f, 0.05f * float(l % 4), 5}, {0, 0, -1}, 0, kInf};
-    CHECK(check_packet<K, kSpanCapacity>(tree, rays, (1u << K) - 1) == K);
-    CHECK(check_packet<K, kSpanCapacity>(tree, rays, 0x3u) == 2);
+    for (Culling c : {Culling::node_bounds, Culling::leaf_bounds}) {
+        tree.set_culling(c);
+        // Straight down onto one sphere each: the unions the ray does not reach are passed
+        // through, so the packet path nests a few sweeps at most.
+        Ray rays[16];
+        for (int l = 0; l < 16; ++l)
+            rays[l] = {{float(l) * 6.0f, 0.05f * float(l % 4), 5}, {0, 0, -1}, 0, kInf};
+        CHECK(check_packet<K, kSpanCapacity>(tree, rays, (1u << K) - 1) == 0);
+        // Along the chain: every sphere is reached, 99 nested sweeps, all lanes go scalar.
+        for (int l = 0; l < 16; ++l)
+            rays[l] = {{-5, 0.01f * float(l % 4), 0.01f * float(l / 4)}, {1, 0, 0}, 0, kInf};
+        CHECK(check_packet<K, kSpanCapacity>(tree, rays, (1u << K) - 1) == K);
+        CHECK(check_packet<K, kSpanCapacity>(tree, rays, 0x3u) == 2);
+    }
+}
+
+namespace {
+
+bool same_hit(const CsgHit& a, const CsgHit& b) {
+    if (a.hit != b.hit) return false;
+    if (!a.hit) return true;
+    return a.at.t == b.at.t && a.at.leaf == b.at.leaf && a.at.prim == b.at.prim &&
+           a.at.n.x == b.at.n.x && a.at.n.y == b.at.n.y && a.at.n.z == b.at.n.z;
+}
+
+/// The node-bounds evaluator of evaluate() with the ray checks of intersect1: the oracle the
+/// culling modes are compared with.
+CsgHit oracle(const Tree& tree, const Ray& ray) {
+    if (tree.nodes().empty() || !finite_rays<1>(ray)) return {};
+    CsgHit h = first_boundary(evaluate(tree, tree.root(), ray), ray.tmin, ray.tmax);
+    if (h.hit) h.at.n = normalize(h.at.n);
+    return h;
+}
+
+} // namespace
+
+TEMPLATE_LIST_TEST_CASE("csg culling: leaf bounds and node bounds give identical hits",
+                        "[geometry][csg]", PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(71 + K);
+    std::uniform_real_distribution<float> u(-1.5f, 1.5f), n(-1.0f, 1.0f), far(-4.0f, 4.0f),
+        len(0.1f, 3.0f);
+    int hits = 0, rays_traced = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        Tree tl = random_tree(rng, 1 + trial % 12);
+        Tree tn = tl;
+        tl.set_culling(Culling::leaf_bounds);
+        tn.set_culling(Culling::node_bounds);
+        for (int k = 0; k < 6; ++k) {
+            Ray rays[16];
+            const Vec3 o{far(rng), far(rng), far(rng)};
+            for (Ray& r : rays) {
+                const Vec3 target{u(rng), u(rng), u(rng)};
+                const Vec3 org = (k % 2) ? o : Vec3{u(rng), u(rng), u(rng)};
+                Vec3 d = (k % 2) ? target - org : Vec3{n(rng), n(rng), n(rng)};
+                if (length(d) < 1e-3f) d = {0, 0, 1};
+                if (k == 4) d.y = 0.0f; // a zero component: the flat slab case
+                r = {org, d, k % 3 == 1 ? 0.5f : 0.0f, k % 3 == 0 ? len(rng) : kInf};
+            }
+            for (const Ray& r : rays) {
+                const CsgHit want = oracle(tn, r);
+                REQUIRE(same_hit(intersect1(tl, r), want));
+                REQUIRE(same_hit(intersect1(tn, r), want));
+                REQUIRE(occluded1(tl, r) == want.hit);
+                REQUIRE(occluded1(tn, r) == want.hit);
+                hits += want.hit, ++rays_traced;
+            }
+            const std::uint32_t bits =
+                k < 2 ? (1u << K) - 1 : std::uint32_t(rng()) & ((1u << K) - 1);
+            check_packet<K, kSpanCapacity>(tl, rays, bits);
+            check_packet<K, kSpanCapacity>(tn, rays, bits);
+            check_packet<K, 2>(tl, rays, bits);
+        }
+    }
+    CHECK(hits > rays_traced / 10);
+}
+
+TEMPLATE_LIST_TEST_CASE("csg packets on a die: any hit from outside, inside and the surface",
+                        "[geometry][csg]", PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(5 + K);
+    std::uniform_real_distribution<float> u(-0.85f, 0.85f), n(-1.0f, 1.0f), far(-3.0f, 3.0f),
+        len(0.05f, 2.0f);
+    int inside = 0, surface = 0, occluded_rays = 0, total = 0;
+    for (bool chain : {false, true}) {
+        TestDie shape;
+        shape.chain = chain;
+        Tree die = make_test_die(shape);
+        REQUIRE(die.leaves().size() == 54);
+        for (Culling c : {Culling::node_bounds, Culling::leaf_bounds}) {
+            die.set_culling(c);
+            for (int k = 0; k < 300; ++k) {
+                Ray rays[16];
+                for (Ray& r : rays) {
+                    Vec3 d{n(rng), n(rng), n(rng)};
+                    if (length(d) < 1e-3f) d = {1, 0, 0};
+                    const int kind = k % 3;
+                    Vec3 org{u(rng), u(rng), u(rng)};
+                    if (kind == 0) {
+                        org = {far(rng), far(rng), far(rng)};
+                        d = Vec3{u(rng), u(rng), u(rng)} - org;
+                    } else if (kind == 2) {
+                        // A point on the surface: where a ray from outside first hits.
+                        const Vec3 from{far(rng), far(rng), far(rng)};
+                        const Ray probe{from, Vec3{u(rng), u(rng), u(rng)} - from, 0, kInf};
+                        const CsgHit h = intersect1(die, probe);
+                        if (h.hit) org = probe.org + probe.dir * h.at.t, ++surface;
+                    }
+                    if (kind == 1 && contains(die, die.root(), org)) ++inside;
+                    r = {org, d, 0.0f, (k / 3) % 2 ? len(rng) : kInf};
+                }
+                const std::uint32_t bits =
+                    k % 4 == 0 ? std::uint32_t(rng()) & ((1u << K) - 1) : (1u << K) - 1;
+                for (const Ray& r : rays) REQUIRE(same_hit(intersect1(die, r), oracle(die, r)));
+                check_packet<K, kSpanCapacity>(die, rays, bits);
+                const vbool<K> occ = occluded<K>(die, pack<K>(rays), lane_mask<K>(bits));
+                occluded_rays += count(occ);
+                total += count(lane_mask<K>(bits));
+            }
+        }
+    }
+    CHECK(inside > 100);
+    CHECK(surface > 100);
+    CHECK(occluded_rays > total / 4);
+    CHECK(occluded_rays < total);
 }

@@ -1,0 +1,277 @@
+#pragma once
+// The span lists of the packet CSG evaluator (csg_packet.h): per lane a fixed number of spans and
+// surface hits in SoA, the K-wide leaf kernels that fill them and the operator sweep that
+// combines two of them, lane by lane as csg::combine does for one ray.
+
+#include <cstdint>
+
+#include "core/geometry/box.h"
+#include "core/geometry/csg.h"
+#include "core/geometry/cylinder.h"
+#include "core/geometry/sphere.h"
+#include "core/geometry/triangle.h"
+
+namespace pips::csg {
+
+namespace packet {
+
+/// One boundary reference: code = leaf * 4 + end * 2 + flipped (end: 0 the leaf's entry, 1 its
+/// exit; flipped: the normal is negated), prim the primitive within the leaf.
+template <int K, int C>
+struct List {
+    vfloat<K> t0[C], t1[C];
+    vint<K> c0[C], c1[C], p0[C], p1[C];
+    vint<K> n = vint<K>(0);
+    vfloat<K> pt[C];
+    vint<K> pc[C], pp[C];
+    vint<K> np = vint<K>(0);
+    vbool<K> overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
+};
+
+template <int K>
+inline vbool<K> slot_is(const vint<K>& idx, int c) {
+    return float_mask(idx == vint<K>(c));
+}
+/// Slot idx of each lane, for lanes with idx < used (used <= C: the slots any lane fills).
+template <int K, int C>
+inline vfloat<K> fetch(const vfloat<K> (&a)[C], const vint<K>& idx, int used = C) {
+    vfloat<K> v(0.0f);
+    for (int c = 0; c < used; ++c) v = select(slot_is<K>(idx, c), a[c], v);
+    return v;
+}
+template <int K, int C>
+inline vint<K> fetch(const vint<K> (&a)[C], const vint<K>& idx, int used = C) {
+    vint<K> v(0);
+    for (int c = 0; c < used; ++c) v = select(slot_is<K>(idx, c), a[c], v);
+    return v;
+}
+/// The number of slots in use in some lane: the largest n.
+template <int K, int C>
+inline int slots_used(const vint<K>& n) {
+    int used = 0;
+    while (used < C && any(float_mask(vint<K>(used) < n))) ++used;
+    return used;
+}
+template <int K, int C, class V>
+inline void put(V (&a)[C], const vint<K>& idx, const vbool<K>& m, const V& value) {
+    for (int c = 0; c < C; ++c) a[c] = select(m & slot_is<K>(idx, c), value, a[c]);
+}
+template <int K>
+inline vint<K> bump(const vint<K>& n, const vbool<K>& m) {
+    return select(m, n + vint<K>(1), n);
+}
+/// m toggled in the lanes of t (xor spelled out for every mask kind).
+template <int K>
+inline vbool<K> flip_where(const vbool<K>& m, const vbool<K>& t) {
+    return (m & !t) | (t & !m);
+}
+template <int K>
+inline vbool<K> less(const vint<K>& a, const vint<K>& b) {
+    return float_mask(a < b);
+}
+
+/// Appends a span to the lanes m; lanes already full overflow instead.
+template <int K, int C>
+inline void push_span(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t0, const vint<K>& c0,
+                      const vint<K>& p0, const vfloat<K>& t1, const vint<K>& c1,
+                      const vint<K>& p1) {
+    const vbool<K> full = float_mask(l.n == vint<K>(C));
+    l.overflow = l.overflow | (m & full);
+    const vbool<K> w = m & !full;
+    put<K, C>(l.t0, l.n, w, t0), put<K, C>(l.c0, l.n, w, c0), put<K, C>(l.p0, l.n, w, p0);
+    put<K, C>(l.t1, l.n, w, t1), put<K, C>(l.c1, l.n, w, c1), put<K, C>(l.p1, l.n, w, p1);
+    l.n = bump<K>(l.n, w);
+}
+template <int K, int C>
+inline void push_point(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t, const vint<K>& code,
+                       const vint<K>& prim) {
+    const vbool<K> full = float_mask(l.np == vint<K>(C));
+    l.overflow = l.overflow | (m & full);
+    const vbool<K> w = m & !full;
+    put<K, C>(l.pt, l.np, w, t), put<K, C>(l.pc, l.np, w, code), put<K, C>(l.pp, l.np, w, prim);
+    l.np = bump<K>(l.np, w);
+}
+
+/// Whether t lies in one of each lane's half-open spans.
+template <int K, int C>
+inline vbool<K> inside(const List<K, C>& l, const vfloat<K>& t) {
+    vbool<K> in = vfloat<K>(0.0f) > vfloat<K>(0.0f);
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> slot = less<K>(vint<K>(c), l.n);
+        if (none(slot)) break;
+        in = in | (slot & (l.t0[c] <= t) & (t < l.t1[c]));
+    }
+    return in;
+}
+
+template <int K, int C>
+inline void clear(List<K, C>& l) {
+    l.n = vint<K>(0), l.np = vint<K>(0);
+    l.overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
+}
+
+/// analytic_span for K rays: an analytic leaf's span along each whole line, in object space.
+template <int K>
+ShapeSpan<K> analytic_span_k(const Leaf& leaf, const RayK<K>& ray) {
+    using F = vfloat<K>;
+    RayK<K> o;
+    o.org = transform_point<K>(leaf.world_to_object, ray.org);
+    o.dir = transform_vector<K>(leaf.world_to_object, ray.dir);
+    o.tmin = F(-kInf);
+    o.tmax = F(kInf);
+    if (leaf.kind == LeafKind::sphere) return intersect_sphere<K>(o, {0, 0, 0}, leaf.radius);
+    if (leaf.kind == LeafKind::cylinder) return intersect_cylinder<K>(o, leaf.radius, leaf.height);
+    return intersect_box<K>(o, leaf.half_size);
+}
+
+template <int K, int C>
+void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const vbool<K>& active,
+               List<K, C>& out) {
+    using F = vfloat<K>;
+    using I = vint<K>;
+    clear(out);
+    const I entry(index * 4), exit(index * 4 + 2);
+    if (leaf.kind != LeafKind::mesh && leaf.kind != LeafKind::surface) {
+        const ShapeSpan<K> s = analytic_span_k<K>(leaf, ray);
+        push_span(out, active & s.hit & (s.t0 < s.t1), s.t0, entry, I(0), s.t1, exit, I(0));
+        return;
+    }
+    TriangleRay<K> tri(ray);
+    tri.tmin = F(-kInf);
+    tri.tmax = F(kInf);
+    if (leaf.kind == LeafKind::surface) {
+        for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
+            const TriangleInput& t = leaf.triangles[i];
+            const TriangleHit<K> h = intersect_triangle<K>(tri, active, t.v0, t.v1, t.v2);
+            const vbool<K> m = h.hit & is_finite(h.t);
+            if (any(m)) push_point(out, m, h.t, entry, I(std::int32_t(i)));
+        }
+        return;
+    }
+    // A closed mesh: crossings insertion-sorted by t (stable, so ties stay in triangle order),
+    // then paired by the side they cross from, as leaf_spans does.
+    constexpr int X = 2 * C;
+    F xt[X], xs[X];
+    I xp[X];
+    for (int c = 0; c < X; ++c) xt[c] = F(0.0f), xs[c] = F(0.0f), xp[c] = I(0);
+    I count(0);
+    vbool<K> overflow = out.overflow;
+    for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
+        const TriangleInput& t = leaf.triangles[i];
+        const TriangleHit<K> h = intersect_triangle<K>(tri, active, t.v0, t.v1, t.v2);
+        vbool<K> m = h.hit & is_finite(h.t);
+        if (none(m)) continue;
+        const vbool<K> full = float_mask(count == I(X));
+        overflow = overflow | (m & full);
+        m = m & !full;
+        const Vec3 ng = cross(t.v1 - t.v0, t.v2 - t.v0);
+        const F s = dot(Vec3v<K>(ng), ray.dir); // as leaf_spans: dot(n, dir)
+        vbool<K> placed = !m;
+        for (int c = X - 1; c >= 0; --c) {
+            const vbool<K> live = m & float_mask(I(c) <= count) & !placed;
+            if (c > 0) {
+                const vbool<K> shift = live & (xt[c - 1] > h.t);
+                xt[c] = select(shift, xt[c - 1], xt[c]);
+                xs[c] = select(shift, xs[c - 1], xs[c]);
+                xp[c] = select(shift, xp[c - 1], xp[c]);
+                const vbool<K> here = live & !shift;
+                xt[c] = select(here, h.t, xt[c]);
+                xs[c] = select(here, s, xs[c]);
+                xp[c] = select(here, I(std::int32_t(i)), xp[c]);
+                placed = placed | here;
+            } else {
+                xt[0] = select(live, h.t, xt[0]);
+                xs[0] = select(live, s, xs[0]);
+                xp[0] = select(live, I(std::int32_t(i)), xp[0]);
+            }
+        }
+        count = bump<K>(count, m);
+    }
+    out.overflow = overflow;
+    vbool<K> in = F(0.0f) > F(0.0f);
+    F et(0.0f);
+    I ep(0);
+    for (int c = 0; c < X; ++c) {
+        const vbool<K> live = less<K>(I(c), count);
+        if (none(live)) break;
+        const vbool<K> enter = live & (xs[c] < F(0.0f)) & !in;
+        const vbool<K> leave = live & (xs[c] > F(0.0f)) & in;
+        et = select(enter, xt[c], et);
+        ep = select(enter, xp[c], ep);
+        push_span(out, leave & (et < xt[c]), et, entry, ep, xt[c], exit, xp[c]);
+        in = (in | enter) & !leave;
+    }
+}
+
+template <int K, int C>
+void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
+    using F = vfloat<K>;
+    using I = vint<K>;
+    clear(out);
+    out.overflow = a.overflow | b.overflow;
+    const I na = a.n + a.n, nb = b.n + b.n;
+    const int ua = slots_used<K, C>(a.n), ub = slots_used<K, C>(b.n);
+    I ia(0), ib(0);
+    const vbool<K> none_mask = F(0.0f) > F(0.0f);
+    vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask;
+    F et(0.0f);
+    I ec(0), ep(0);
+    const F inf(kInf);
+    for (;;) {
+        const vbool<K> has_a = less<K>(ia, na), has_b = less<K>(ib, nb);
+        if (none(has_a | has_b)) break;
+        // The next event of each operand: slot i / 2, its exit when i is odd.
+        const I sa = ia >> 1, sb = ib >> 1;
+        const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
+        const F ta =
+            select(has_a, select(xa, fetch<K, C>(a.t1, sa, ua), fetch<K, C>(a.t0, sa, ua)), inf);
+        const F tb =
+            select(has_b, select(xb, fetch<K, C>(b.t1, sb, ub), fetch<K, C>(b.t0, sb, ub)), inf);
+        const F t = min(ta, tb);
+        const vbool<K> at_a = has_a & (ta == t), at_b = has_b & (tb == t);
+        in_a = flip_where<K>(in_a, at_a);
+        in_b = flip_where<K>(in_b, at_b);
+        ia = bump<K>(ia, at_a);
+        ib = bump<K>(ib, at_b);
+        vbool<K> now;
+        if (op == Op::unite)
+            now = in_a | in_b;
+        else if (op == Op::subtract)
+            now = in_a & !in_b;
+        else
+            now = in_a & in_b;
+        const vbool<K> change = (has_a | has_b) & ((now & !in) | (in & !now));
+        if (none(change)) continue;
+        // The left operand's boundary wins ties; the right one's flips under subtraction.
+        const I ca = select(xa, fetch<K, C>(a.c1, sa, ua), fetch<K, C>(a.c0, sa, ua));
+        const I pa = select(xa, fetch<K, C>(a.p1, sa, ua), fetch<K, C>(a.p0, sa, ua));
+        I cb = select(xb, fetch<K, C>(b.c1, sb, ub), fetch<K, C>(b.c0, sb, ub));
+        const I pb = select(xb, fetch<K, C>(b.p1, sb, ub), fetch<K, C>(b.p0, sb, ub));
+        if (op == Op::subtract) cb = cb + I(1) - (cb & I(1)) - (cb & I(1));
+        const I code = select(at_a, ca, cb), prim = select(at_a, pa, pb);
+        const vbool<K> enter = change & now, leave = change & !now;
+        et = select(enter, t, et);
+        ec = select(enter, code, ec);
+        ep = select(enter, prim, ep);
+        push_span(out, leave, et, ec, ep, t, code, prim);
+        in = now;
+    }
+    const bool keep_inside = op == Op::intersect;
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> live = less<K>(I(c), a.np);
+        if (none(live)) break;
+        const vbool<K> ins = inside(b, a.pt[c]);
+        push_point(out, live & (keep_inside ? ins : !ins), a.pt[c], a.pc[c], a.pp[c]);
+    }
+    if (op == Op::subtract) return;
+    for (int c = 0; c < C; ++c) {
+        const vbool<K> live = less<K>(I(c), b.np);
+        if (none(live)) break;
+        const vbool<K> ins = inside(a, b.pt[c]);
+        push_point(out, live & (keep_inside ? ins : !ins), b.pt[c], b.pc[c], b.pp[c]);
+    }
+}
+
+} // namespace packet
+
+} // namespace pips::csg
