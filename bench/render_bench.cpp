@@ -1,5 +1,7 @@
-// Whole-frame renders of the built-in test scene with the Whitted renderer, 1 and 2 threads.
-// The render is checked before timing: bit-identical for both thread counts, and not blank.
+// Whole-frame renders: the built-in test scene with the Whitted and the adaptive renderer, and
+// every seed scene with the adaptive renderer at fixed settings (320x240, 1-16 samples per pixel),
+// 1 and 2 threads. Each render is checked before timing: bit-identical for both thread counts,
+// and not blank.
 
 #include <cstring>
 
@@ -9,6 +11,7 @@
 #include "core/render/render.h"
 #include "core/render/whitted.h"
 #include "scene/builtin.h"
+#include "scene/seed_scenes.h"
 
 namespace {
 
@@ -83,6 +86,51 @@ void BM_adaptive_render(benchmark::State& state) {
     state.counters["rays_per_second"] =
         benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+/// A seed scene (range: threads) at 320x240, 1-16 samples per pixel, default thresholds.
+void BM_seed_render(benchmark::State& state, const std::string& name) {
+    const int threads = int(state.range(0));
+    const pips::World world = pips::scene::builtin_scene(name);
+    pips::RenderSettings settings;
+    settings.sampling.width = 320;
+    settings.sampling.height = 240;
+    settings.sampling.spp_max = 16;
+    pips::Image reference;
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        reference = pips::render(world, settings);
+    }
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    pips::RenderReport report;
+    const pips::Image check = pips::render(world, settings, &report);
+    double sum = 0;
+    for (float v : check.rgb) sum += v;
+    if (!same_image(reference, check) || sum <= 0.0) {
+        state.SkipWithError("render differs between thread counts or is blank");
+        return;
+    }
+    for (auto _ : state) {
+        pips::Image image = pips::render(world, settings, &report);
+        benchmark::DoNotOptimize(image.rgb.data());
+    }
+    const double rays = double(report.camera_rays + report.shadow_rays + report.reflection_rays +
+                               report.refraction_rays);
+    state.counters["rays_per_frame"] = rays;
+    state.counters["mean_spp"] = report.mean_spp;
+    state.counters["rays_per_second"] =
+        benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+const bool seed_renders_registered = [] {
+    for (const std::string& name : pips::scene::seed_scene_names())
+        benchmark::RegisterBenchmark(("render/adaptive/" + name + "/threads").c_str(),
+                                     BM_seed_render, name)
+            ->Arg(1)
+            ->Arg(2)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+    return true;
+}();
 
 } // namespace
 
