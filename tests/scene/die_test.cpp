@@ -153,6 +153,43 @@ TEST_CASE("the die's edges and corners are rounded", "[die]") {
     CHECK(length(cat - Vec3{h - re, h - re, h - re}) == Approx(re).margin(1e-4));
 }
 
+TEST_CASE("no hit on the die lies outside the rounded cube", "[die]") {
+    // The rounded cube: points within edge_radius of the cube shrunk by edge_radius. Random rays
+    // from all around: every hit is on or inside it (pips only cut inward), and the hits on its
+    // outer skin (not in a pip) are on it.
+    Description d;
+    DieOptions o;
+    add_die(d, o);
+    const World w = compile_scene(d);
+    const float h = 0.5f * o.size, re = o.edge_radius, core = h - re;
+    const auto outside_by = [&](const Vec3& p) {
+        const Vec3 q{std::fmax(std::fabs(p.x) - core, 0.0f), std::fmax(std::fabs(p.y) - core, 0.0f),
+                     std::fmax(std::fabs(p.z) - core, 0.0f)};
+        return length(q) - re; // > 0: outside the rounded cube
+    };
+    std::uint32_t state = 12345;
+    const auto uniform = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24);
+    };
+    int hits = 0, on_skin = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 from =
+            normalize(Vec3{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f}) * 4.0f;
+        const Vec3 to{(uniform() - 0.5f) * 1.8f, (uniform() - 0.5f) * 1.8f,
+                      (uniform() - 0.5f) * 1.8f};
+        const Ray r{from, to - from, 0.0f, kInf};
+        const Hit hit = w.geometry.intersect1(r);
+        if (hit.prim < 0) continue;
+        ++hits;
+        const float off = outside_by(r.at(hit.t));
+        CHECK(off < 1e-4f);
+        on_skin += std::fabs(off) < 1e-4f;
+    }
+    CHECK(hits > 10000);
+    CHECK(on_skin > hits / 2); // most hits are on the plastic's outer surface, not in a pip
+}
+
 TEST_CASE("die options are checked; a placed die moves; it writes and reads back", "[die]") {
     Description d;
     DieOptions bad;
