@@ -287,9 +287,9 @@ Description backlit_die(const std::filesystem::path& tex) {
     c.die(0, 0, 1, 0);
     // A small bright light straight behind the die, facing the camera, in the dark; a faint
     // fill from the front.
-    c.area_light({0, 5, 1.2f}, {0, -5, 1.2f}, 2.2f, kWhite * 2.5f);
+    c.area_light({0, 5, 0.8f}, {0, -5, 0.8f}, 1.0f, kWhite * 2.5f);
     c.point_light({-3, -8, 5}, kWhite, 0.05f);
-    c.camera({0, -5.5f, 0.95f}, {0, 0, 0.8f}, 22);
+    c.camera({0, -6.5f, 0.9f}, {0, 0, 0.8f}, 26);
     return c.d;
 }
 
