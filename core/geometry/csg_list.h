@@ -203,6 +203,39 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
     }
 }
 
+/// One event of the sweep that merges two operands' boundaries (combine, combine_any): the
+/// nearer next boundary of each lane among has_a / has_b (slot i / 2 of an operand, its exit when
+/// i is odd), which operands it belongs to (at_a, at_b; both on a tie), the operands' in/out
+/// states and indices moved past it, and the combined state `now` after it. Returns its t.
+template <int K, int C>
+inline vfloat<K> merge_step(Op op, const List<K, C>& a, const List<K, C>& b, int ua, int ub,
+                            const vbool<K>& has_a, const vbool<K>& has_b, vint<K>& ia, vint<K>& ib,
+                            vbool<K>& in_a, vbool<K>& in_b, vbool<K>& at_a, vbool<K>& at_b,
+                            vbool<K>& now) {
+    using F = vfloat<K>;
+    using I = vint<K>;
+    const F inf(kInf);
+    const I sa = ia >> 1, sb = ib >> 1;
+    const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
+    const F ta =
+        select(has_a, select(xa, fetch<K, C>(a.t1, sa, ua), fetch<K, C>(a.t0, sa, ua)), inf);
+    const F tb =
+        select(has_b, select(xb, fetch<K, C>(b.t1, sb, ub), fetch<K, C>(b.t0, sb, ub)), inf);
+    const F t = min(ta, tb);
+    at_a = has_a & (ta == t), at_b = has_b & (tb == t);
+    in_a = flip_where<K>(in_a, at_a);
+    in_b = flip_where<K>(in_b, at_b);
+    ia = bump<K>(ia, at_a);
+    ib = bump<K>(ib, at_b);
+    if (op == Op::unite)
+        now = in_a | in_b;
+    else if (op == Op::subtract)
+        now = in_a & !in_b;
+    else
+        now = in_a & in_b;
+    return t;
+}
+
 template <int K, int C>
 void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
     using F = vfloat<K>;
@@ -216,30 +249,14 @@ void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
     vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask;
     F et(0.0f);
     I ec(0), ep(0);
-    const F inf(kInf);
     for (;;) {
         const vbool<K> has_a = less<K>(ia, na), has_b = less<K>(ib, nb);
         if (none(has_a | has_b)) break;
-        // The next event of each operand: slot i / 2, its exit when i is odd.
-        const I sa = ia >> 1, sb = ib >> 1;
+        const I sa = ia >> 1, sb = ib >> 1; // the event's slots, before merge_step moves on
         const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
-        const F ta =
-            select(has_a, select(xa, fetch<K, C>(a.t1, sa, ua), fetch<K, C>(a.t0, sa, ua)), inf);
-        const F tb =
-            select(has_b, select(xb, fetch<K, C>(b.t1, sb, ub), fetch<K, C>(b.t0, sb, ub)), inf);
-        const F t = min(ta, tb);
-        const vbool<K> at_a = has_a & (ta == t), at_b = has_b & (tb == t);
-        in_a = flip_where<K>(in_a, at_a);
-        in_b = flip_where<K>(in_b, at_b);
-        ia = bump<K>(ia, at_a);
-        ib = bump<K>(ib, at_b);
-        vbool<K> now;
-        if (op == Op::unite)
-            now = in_a | in_b;
-        else if (op == Op::subtract)
-            now = in_a & !in_b;
-        else
-            now = in_a & in_b;
+        vbool<K> at_a, at_b, now;
+        const F t =
+            merge_step<K, C>(op, a, b, ua, ub, has_a, has_b, ia, ib, in_a, in_b, at_a, at_b, now);
         const vbool<K> change = (has_a | has_b) & ((now & !in) | (in & !now));
         if (none(change)) continue;
         // The left operand's boundary wins ties; the right one's flips under subtraction.

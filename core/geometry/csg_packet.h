@@ -288,30 +288,13 @@ vbool<K> combine_any(Op op, const List<K, C>& a, const List<K, C>& b, const vflo
     I ia(0), ib(0);
     const vbool<K> none_mask = F(0.0f) > F(0.0f);
     vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask, hit = none_mask, done = none_mask;
-    const F inf(kInf);
     for (;;) {
         const vbool<K> has_a = less<K>(ia, na) & !done, has_b = less<K>(ib, nb) & !done;
         const vbool<K> has = has_a | has_b;
         if (none(has)) break;
-        const I sa = ia >> 1, sb = ib >> 1;
-        const vbool<K> xa = float_mask((ia & I(1)) == I(1)), xb = float_mask((ib & I(1)) == I(1));
-        const F ta =
-            select(has_a, select(xa, fetch<K, C>(a.t1, sa, ua), fetch<K, C>(a.t0, sa, ua)), inf);
-        const F tb =
-            select(has_b, select(xb, fetch<K, C>(b.t1, sb, ub), fetch<K, C>(b.t0, sb, ub)), inf);
-        const F t = min(ta, tb);
-        const vbool<K> at_a = has_a & (ta == t), at_b = has_b & (tb == t);
-        in_a = flip_where<K>(in_a, at_a);
-        in_b = flip_where<K>(in_b, at_b);
-        ia = bump<K>(ia, at_a);
-        ib = bump<K>(ib, at_b);
-        vbool<K> now;
-        if (op == Op::unite)
-            now = in_a | in_b;
-        else if (op == Op::subtract)
-            now = in_a & !in_b;
-        else
-            now = in_a & in_b;
+        vbool<K> at_a, at_b, now;
+        const F t =
+            merge_step<K, C>(op, a, b, ua, ub, has_a, has_b, ia, ib, in_a, in_b, at_a, at_b, now);
         const vbool<K> change = has & ((now & !in) | (in & !now));
         hit = hit | (change & (t > tmin) & (t <= tmax));
         done = hit | (has & (t > tmax));
@@ -453,12 +436,12 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     // leaf kernel's numbers lane by lane); triangles' and overflowing lanes one ray at a time.
     alignas(64) std::int32_t cd[K];
     store(cd, code);
-    std::uint32_t todo = hits, one_by_one = redo;
+    std::uint32_t unresolved = hits, one_by_one = redo;
     Vec3v<K> normal{F(0.0f), F(0.0f), F(0.0f)};
-    while (todo) {
-        const std::int32_t leaf = cd[std::countr_zero(todo)] >> 2;
-        const std::uint32_t same = todo & movemask(float_mask((code >> 2) == I(leaf)));
-        todo &= ~same;
+    while (unresolved) {
+        const std::int32_t leaf = cd[std::countr_zero(unresolved)] >> 2;
+        const std::uint32_t same = unresolved & movemask(float_mask((code >> 2) == I(leaf)));
+        unresolved &= ~same;
         const Leaf& l = tree.leaves()[std::size_t(leaf)];
         if (l.kind == LeafKind::mesh || l.kind == LeafKind::surface) {
             one_by_one |= same;
