@@ -55,46 +55,17 @@ void BM_whitted_render(benchmark::State& state) {
         benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/// The adaptive renderer (1-64 spp, default thresholds, seed 0) on a whole 320x240 frame.
-void BM_adaptive_render(benchmark::State& state) {
-    const int threads = int(state.range(0));
-    const pips::World world = pips::scene::builtin_scene("test");
-    pips::RenderSettings settings;
-    settings.sampling.width = 320;
-    settings.sampling.height = 240;
-    pips::Image reference;
-    {
-        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-        reference = pips::render(world, settings);
-    }
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    pips::RenderReport report;
-    const pips::Image check = pips::render(world, settings, &report);
-    const float* centre = check.pixel(settings.sampling.width / 2, settings.sampling.height / 2);
-    if (!same_image(reference, check) || centre[0] + centre[1] + centre[2] <= 0.0f ||
-        report.max_spp != 64 || report.mean_spp <= 1.0) {
-        state.SkipWithError("render differs between thread counts, is blank, or did not refine");
-        return;
-    }
-    for (auto _ : state) {
-        pips::Image image = pips::render(world, settings, &report);
-        benchmark::DoNotOptimize(image.rgb.data());
-    }
-    const double rays = double(report.camera_rays + report.shadow_rays + report.reflection_rays);
-    state.counters["rays_per_frame"] = rays;
-    state.counters["mean_spp"] = report.mean_spp;
-    state.counters["rays_per_second"] =
-        benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
-}
-
-/// A seed scene (range: threads) at 320x240, 1-16 samples per pixel, default thresholds.
-void BM_seed_render(benchmark::State& state, const std::string& name) {
+/// The adaptive renderer on a whole 320x240 frame of a built-in scene (range: threads), default
+/// thresholds, seed 0, 1 to spp_max samples per pixel. With must_refine the check also asks that
+/// some pixel reached spp_max and the centre pixel is not black.
+void render_frames(benchmark::State& state, const std::string& name, int spp_max,
+                   bool must_refine) {
     const int threads = int(state.range(0));
     const pips::World world = pips::scene::builtin_scene(name);
     pips::RenderSettings settings;
     settings.sampling.width = 320;
     settings.sampling.height = 240;
-    settings.sampling.spp_max = 16;
+    settings.sampling.spp_max = spp_max;
     pips::Image reference;
     {
         tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
@@ -105,8 +76,11 @@ void BM_seed_render(benchmark::State& state, const std::string& name) {
     const pips::Image check = pips::render(world, settings, &report);
     double sum = 0;
     for (float v : check.rgb) sum += v;
-    if (!same_image(reference, check) || sum <= 0.0) {
-        state.SkipWithError("render differs between thread counts or is blank");
+    const float* centre = check.pixel(settings.sampling.width / 2, settings.sampling.height / 2);
+    const bool refined = report.max_spp == std::uint32_t(spp_max) && report.mean_spp > 1.0 &&
+                         centre[0] + centre[1] + centre[2] > 0.0f;
+    if (!same_image(reference, check) || sum <= 0.0 || (must_refine && !refined)) {
+        state.SkipWithError("render differs between thread counts, is blank, or did not refine");
         return;
     }
     for (auto _ : state) {
@@ -119,6 +93,16 @@ void BM_seed_render(benchmark::State& state, const std::string& name) {
     state.counters["mean_spp"] = report.mean_spp;
     state.counters["rays_per_second"] =
         benchmark::Counter(rays * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/// The test scene, 1-64 spp.
+void BM_adaptive_render(benchmark::State& state) {
+    render_frames(state, "test", 64, true);
+}
+
+/// A seed scene at 1-16 samples per pixel.
+void BM_seed_render(benchmark::State& state, const std::string& name) {
+    render_frames(state, name, 16, false);
 }
 
 const bool seed_renders_registered = [] {
