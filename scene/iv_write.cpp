@@ -728,4 +728,24 @@ Vec3 stable_unit(const Vec3& v) {
     return u;
 }
 
+Vec3 stable_up(const Vec3& forward, const Vec3& up) {
+    Vec3 u = up;
+    for (int i = 0; i < 8; ++i) {
+        const Vec3 w = normalize(u - forward * dot(u, forward));
+        if (same(w, u)) break;
+        u = w;
+    }
+    return u;
+}
+
+Vec3 stable_edge(const Vec3& corner, const Vec3& edge) {
+    Vec3 e = edge;
+    for (int i = 0; i < 4; ++i) {
+        const Vec3 back = (corner + e) - corner;
+        if (same(back, e)) break;
+        e = back;
+    }
+    return e;
+}
+
 } // namespace pips::scene

@@ -54,4 +54,12 @@ std::string name_flag_number(float v);
 /// normalisation leaves exactly as it is. Generators use it for normals and directions.
 Vec3 stable_unit(const Vec3& v);
 
+/// A camera up vector the reader keeps as it is: made perpendicular to the unit `forward` and
+/// unit, repeated until that no longer changes it (the reader does it once on reading).
+Vec3 stable_up(const Vec3& forward, const Vec3& up);
+
+/// An area light edge that comes back exactly: the file holds corner + edge, the reader takes
+/// the difference; a fixed point of e -> (corner + e) - corner.
+Vec3 stable_edge(const Vec3& corner, const Vec3& edge);
+
 } // namespace pips::scene

@@ -189,11 +189,8 @@ public:
         c.position = eye;
         c.forward = stable_unit(at - eye);
         const Vec3 right = normalize(cross(c.forward, Vec3{0, 0, 1}));
-        // The reader makes up perpendicular to forward and unit; start from a vector it leaves
-        // as it is, so the exported camera reads back bit for bit.
-        Vec3 up = cross(right, c.forward);
-        for (int i = 0; i < 8; ++i) up = normalize(up - c.forward * dot(up, c.forward));
-        c.up = up;
+        // One the reader keeps bit for bit, so the exported camera reads back the same.
+        c.up = stable_up(c.forward, cross(right, c.forward));
         c.height_angle = fov * kDegree;
         c.aspect_ratio = 4.0f / 3.0f;
         c.near_distance = 0.1f;
@@ -221,13 +218,8 @@ public:
         l.name = "arealight" + std::to_string(d.lights.size());
         l.colour = colour, l.intensity = 1.0f;
         l.corner = centre - u * 0.5f - v * 0.5f;
-        // Edges that survive a trip through the .iv file (written as corner + edge, read back as
-        // the difference): a fixed point of e -> (corner + e) - corner.
-        const auto exact = [&](Vec3 e) {
-            for (int i = 0; i < 4; ++i) e = (l.corner + e) - l.corner;
-            return e;
-        };
-        l.edge_u = exact(u), l.edge_v = exact(v);
+        // Edges that survive the trip through the .iv file.
+        l.edge_u = stable_edge(l.corner, u), l.edge_v = stable_edge(l.corner, v);
         d.lights.push_back(l);
     }
 
