@@ -68,6 +68,7 @@ struct Scratch {
     /// Per ray of the current wave: its material (maps applied) and shading normal.
     std::vector<const Material*> material;
     std::vector<Vec3> normal;
+    std::vector<float> cone_width; ///< the ray cone's width at the hit (secondary rays start so)
     MapBatch mapped;                      ///< the wave's hits on mapped materials
     std::vector<std::uint32_t> mapped_of; ///< the wave ray of each mapped entry
 };
@@ -231,6 +232,7 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
     const std::size_t n = rays.size();
     sc.material.assign(n, nullptr);
     sc.normal.resize(n);
+    sc.cone_width.resize(n);
     sc.mapped.clear(), sc.mapped_of.clear();
     for (std::size_t i = 0; i < n; ++i) {
         if (hits.prim[i] < 0) continue;
@@ -244,11 +246,12 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
         const SurfacePoint sp = surface_point(world.surfaces, hit, ray.at(hit.t), mapped);
         sc.normal[i] = sp.ns;
         sc.material[i] = &world.materials[std::size_t(m)];
-        if (!mapped) continue;
-        // The ray cone's width here, widened for the slant of the surface (the geometric mean
-        // of the footprint ellipse's axes).
         const float len = length(ray.dir);
         const float width = wave.cone[i] + spread * hit.t * len;
+        sc.cone_width[i] = width;
+        if (!mapped) continue;
+        // The footprint: the cone's width widened for the slant of the surface (the geometric
+        // mean of the footprint ellipse's axes).
         const float slant = std::fabs(dot(ray.dir, hit.ng)) / len;
         sc.mapped.push(std::uint32_t(m), sp, width / std::sqrt(std::fmax(slant, 1e-4f)));
         sc.mapped_of.push_back(std::uint32_t(i));
@@ -325,7 +328,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             }
             if (depth >= max_depth) continue;
             // Secondary rays go on with the cone's width here (flat surfaces keep its spread).
-            const float cone = wave.cone[i] + settings.cone_spread * hit.t * length(ray.dir);
+            const float cone = scratch.cone_width[i];
             Vec3 mirror = w * m.mirror_weight();
             if (m.transparency > 0.0f) {
                 // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.

@@ -107,16 +107,16 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                         store_unaligned(x, sample_scalar<K>(at, s, t, lead.wrap, lanes));
                     }
                 };
-                for (std::uint32_t todo = same; todo;) {
-                    const int lv = level[std::countr_zero(todo)];
+                for (std::uint32_t unleveled = same; unleveled;) {
+                    const int lv = level[std::countr_zero(unleveled)];
                     std::uint32_t at_level = 0, blend = 0;
-                    for (std::uint32_t p = todo; p; p &= p - 1) {
+                    for (std::uint32_t p = unleveled; p; p &= p - 1) {
                         const int l = std::countr_zero(p);
                         if (level[l] != lv) continue;
                         at_level |= 1u << l;
                         if (frac[l] > 0.0f) blend |= 1u << l;
                     }
-                    todo &= ~at_level;
+                    unleveled &= ~at_level;
                     alignas(64) float r0[K] = {}, g0[K] = {}, b0[K] = {};
                     lookup(tex.level(lv), lane_mask<K>(at_level), r0, g0, b0);
                     alignas(64) float r1[K] = {}, g1[K] = {}, b1[K] = {};

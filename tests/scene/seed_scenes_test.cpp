@@ -55,7 +55,7 @@ TEST_CASE("the seed's scenes hold their cards and dice", "[scene][seed]") {
     struct Expect {
         const char* name;
         int cards, dice;
-    } expect[] = {{"backlit-die", 0, 1}, {"bigdiecards", 2, 1}, {"dieclose", 0, 1},
+    } expect[] = {{"backlit-die", 0, 1}, {"bigdiecards", 2, 1},  {"dieclose", 0, 1},
                   {"diegood", 0, 1},     {"houseofcards", 7, 0}, {"jack-die", 5, 1},
                   {"spread", 8, 2},      {"twocards", 2, 0}};
     REQUIRE(scene::seed_scene_names().size() == 8);
