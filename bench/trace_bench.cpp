@@ -147,7 +147,7 @@ Coherence coherence_of(RaySet set) {
 #endif
 
 /// Runs kernel over rays first .. last - 1 (multiples of 16) of the set into out.
-/// With PIPS_STATS, pips' kernels count into stats (null: not counted).
+/// pips' kernels count into stats when it is not null (a counting pass, not the timed one).
 void trace(const TraceScene& s, RaySet set, Kernel kernel, std::size_t first, std::size_t last,
            Results& out, bvh::TraversalStats* stats = nullptr) {
     const RayStream& rays = s.rays_of(set);
@@ -199,7 +199,7 @@ struct Verdict {
     double hits = 0, reference_hits = 0;
     double hit_mismatches = 0;  ///< rays that one hits and the other misses (or occlusion differs)
     double prim_mismatches = 0; ///< rays both hit, on different primitives
-    bvh::TraversalStats stats;  ///< of the checking pass (pips kernels, PIPS_STATS builds)
+    bvh::TraversalStats stats;  ///< of a counting pass (pips kernels)
 };
 
 bool hit_at(const Results& r, std::size_t i, bool any) {
@@ -293,8 +293,7 @@ void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set
         state.counters["hits"] = v->hits;
         state.counters["hit_mismatches"] = v->hit_mismatches;
         state.counters["prim_mismatches"] = v->prim_mismatches;
-#if defined(PIPS_STATS)
-        // Traversal counters of the checking pass, per ray; packet steps are node and leaf
+        // Traversal counters of the counting pass, per ray; packet steps are node and leaf
         // visits of a whole packet, and active_lane_fraction the mean share of its lanes live.
         const bvh::TraversalStats& t = v->stats;
         if (!is_embree(kernel) && t.rays > 0) {
@@ -304,7 +303,6 @@ void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set
                 state.counters["active_lane_fraction"] =
                     double(t.active_lanes) / (double(t.packet_steps) * double(W));
         }
-#endif
     }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Traversal counters. They cost nothing unless PIPS_STATS is defined: the kernels increment
-// them through PIPS_STAT, which compiles to nothing in release kernels.
+// Traversal counters. The kernels count into them when given a pointer to one (in any build):
+// the counting is a compile-time branch of each traversal, so the kernels called without one
+// count nothing and cost nothing for it.
 
 #include <cstdint>
 
@@ -10,7 +11,7 @@ struct TraversalStats {
     std::uint64_t rays = 0;         ///< rays (lanes) traced
     std::uint64_t node_visits = 0;  ///< node tests, counted per ray (lane)
     std::uint64_t prim_tests = 0;   ///< primitive tests, counted per ray (lane)
-    std::uint64_t packet_steps = 0; ///< packet node tests
+    std::uint64_t packet_steps = 0; ///< packet node and leaf visits
     std::uint64_t active_lanes = 0; ///< sum of active lanes over packet steps
 
     TraversalStats& operator+=(const TraversalStats& o) {
@@ -21,15 +22,3 @@ struct TraversalStats {
 };
 
 } // namespace pips::bvh
-
-#if defined(PIPS_STATS)
-#define PIPS_STAT(stats, field, n)                                                                 \
-    do {                                                                                           \
-        if (stats) (stats)->field += (n);                                                          \
-    } while (0)
-#else
-#define PIPS_STAT(stats, field, n)                                                                 \
-    do {                                                                                           \
-        (void)sizeof(stats);                                                                       \
-    } while (0)
-#endif

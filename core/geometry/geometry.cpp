@@ -12,6 +12,13 @@
 #include "core/geometry/sphere.h"
 #include "core/geometry/triangle.h"
 
+/// Traversal counters: the kernels below take kCount, true when the caller passed a stats
+/// pointer, so release kernels without one compile the counting away.
+#define PIPS_COUNT(field, n)                                                                       \
+    do {                                                                                           \
+        if constexpr (kCount) stats->field += (n);                                                 \
+    } while (0)
+
 namespace pips {
 
 namespace {
@@ -185,7 +192,7 @@ Vec3 safe_rcp1(const Vec3& dir) {
 
 /// Closest hit (or, kAny, any hit) below binary node `start`, with ray.tmax the current
 /// closest: single rays on the binary tree (Config::wide_single_rays = false, for measuring).
-template <bool kAny>
+template <bool kAny, bool kCount>
 bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::TraversalStats* stats) {
     const Vec3 rdir = safe_rcp1(ray.dir);
     TriangleRay<1> tri(ray);
@@ -196,7 +203,7 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
     bool found = false;
     while (sp > 0) {
         const bvh::Node& n = d.nodes[stack[--sp]];
-        PIPS_STAT(stats, node_visits, 1);
+        PIPS_COUNT(node_visits, 1);
         if (!box_hit<1>(n.lo, n.hi, ray.org, rdir, ray.tmin, ray.tmax)) continue;
         if (!n.is_leaf()) {
             // Near child last, so it is popped first.
@@ -205,7 +212,7 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
             stack[sp++] = right_first ? n.first + 1 : n.first;
             continue;
         }
-        PIPS_STAT(stats, prim_tests, std::uint64_t(n.count()));
+        PIPS_COUNT(prim_tests, std::uint64_t(n.count()));
         if (leaf_hit1<kAny>(d, n.first, n.count(), n.kind(), ray, tri, hit)) {
             if constexpr (kAny) return true;
             found = true;
@@ -216,9 +223,7 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
 
 /// The same from the root of the 8-wide tree: one ray tests all children of a node at once and
 /// visits the hit ones nearest first, skipping any whose entry lies beyond the closest hit.
-/// kCount: count node visits and primitive tests into *stats in any build (the cost AOV), not
-/// only where PIPS_STATS is defined.
-template <bool kAny, bool kCount = false>
+template <bool kAny, bool kCount>
 bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
     using F = vfloat<bvh::kWide>;
     const Vec3 rdir = safe_rcp1(ray.dir);
@@ -248,8 +253,7 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
     for (;;) {
         if (cur.meta != 0) {
             const int count = int(cur.meta & 0xffu);
-            PIPS_STAT(stats, prim_tests, std::uint64_t(count));
-            if constexpr (kCount) stats->prim_tests += std::uint64_t(count);
+            PIPS_COUNT(prim_tests, std::uint64_t(count));
             if (leaf_hit1<kAny>(d, cur.child, count, PrimKind((cur.meta >> 8) & 0xffu), ray, tri,
                                 hit)) {
                 if constexpr (kAny) return true;
@@ -257,8 +261,7 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
             }
         } else {
             const bvh::WideNode& n = d.wide[cur.child];
-            PIPS_STAT(stats, node_visits, 1);
-            if constexpr (kCount) stats->node_visits += 1;
+            PIPS_COUNT(node_visits, 1);
             // The near plane of each axis is the one the ray's direction meets first (lo for a
             // positive component), so no per-child min/max of the two slab distances is needed.
             const float* planes = reinterpret_cast<const float*>(&n);
@@ -307,11 +310,15 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
     }
 }
 
-/// The single-ray traversal the Config asks for, from the root.
+/// The single-ray traversal the Config asks for, from the root; counting into *stats when
+/// stats is not null.
 template <bool kAny>
 bool trace1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
-    return d.config.wide_single_rays ? traverse_wide1<kAny>(d, ray, hit, stats)
-                                     : traverse1<kAny>(d, ray, 0, hit, stats);
+    if (stats)
+        return d.config.wide_single_rays ? traverse_wide1<kAny, true>(d, ray, hit, stats)
+                                         : traverse1<kAny, true>(d, ray, 0, hit, stats);
+    return d.config.wide_single_rays ? traverse_wide1<kAny, false>(d, ray, hit, stats)
+                                     : traverse1<kAny, false>(d, ray, 0, hit, stats);
 }
 
 /// Hits of K rays that found nothing: t = tmax, prim -1.
@@ -440,7 +447,7 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
 
 /// A coherent packet through the binary tree, every active lane tested at every node
 /// (Config::wide_packets = false, for measuring).
-template <int K, bool kAny>
+template <int K, bool kAny, bool kCount>
 void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
                      vbool<K>& occluded, bvh::TraversalStats* stats) {
     using F = vfloat<K>;
@@ -459,9 +466,9 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
         const std::uint32_t index = stack[--sp];
         const bvh::Node& n = d.nodes[index];
         const vbool<K> m = active & box_hit<K>(n.lo, n.hi, rays.org, rdir, rays.tmin, tmax);
-        PIPS_STAT(stats, packet_steps, 1);
-        PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
-        PIPS_STAT(stats, active_lanes, std::uint64_t(count(m)));
+        PIPS_COUNT(packet_steps, 1);
+        PIPS_COUNT(node_visits, std::uint64_t(count(active)));
+        PIPS_COUNT(active_lanes, std::uint64_t(count(m)));
         if (none(m)) continue;
         if (!n.is_leaf()) {
             const bool right_first = neg[n.axis()];
@@ -469,7 +476,7 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
             stack[sp++] = right_first ? n.first + 1 : n.first;
             continue;
         }
-        PIPS_STAT(stats, prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
+        PIPS_COUNT(prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
         if (leaf_packet<K, kAny>(d, n.first, n.count(), n.kind(), rays, tri, m, active, tmax, hit,
                                  occluded) &&
             kAny)
@@ -490,7 +497,7 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
 /// the card pile's camera rays; without the test at leaves, the loose frustum of shadow rays
 /// from spread origins tested 60 triangles per ray on the 1M-triangle pile instead of ~15.)
 /// Embree's coherent packet path traverses with a frustum too.
-template <int K, bool kAny>
+template <int K, bool kAny, bool kCount>
 void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
                           vbool<K>& occluded, bvh::TraversalStats* stats) {
     using F = vfloat<K>;
@@ -533,9 +540,9 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
             const vbool<K> live = active & lane_mask<K>(e.lanes) & (tmax >= F(e.near));
             if (none(live)) continue;
             const int count = int(e.meta & 0xffu);
-            PIPS_STAT(stats, packet_steps, 1);
-            PIPS_STAT(stats, active_lanes, std::uint64_t(pips::count(live)));
-            PIPS_STAT(stats, prim_tests, std::uint64_t(count) * std::uint64_t(pips::count(live)));
+            PIPS_COUNT(packet_steps, 1);
+            PIPS_COUNT(active_lanes, std::uint64_t(pips::count(live)));
+            PIPS_COUNT(prim_tests, std::uint64_t(count) * std::uint64_t(pips::count(live)));
             if (leaf_packet<K, kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), rays, tri,
                                      live, active, tmax, hit, occluded)) {
                 // Any hit: no lane left. Closest hit: the bound tightens only after a hit.
@@ -547,9 +554,9 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
             continue;
         }
         const bvh::WideNode& n = d.wide[e.child];
-        PIPS_STAT(stats, packet_steps, 1);
-        PIPS_STAT(stats, node_visits, std::uint64_t(count(active)));
-        PIPS_STAT(stats, active_lanes, std::uint64_t(count(active)));
+        PIPS_COUNT(packet_steps, 1);
+        PIPS_COUNT(node_visits, std::uint64_t(count(active)));
+        PIPS_COUNT(active_lanes, std::uint64_t(count(active)));
         const float* lo[3] = {n.lo_x, n.lo_y, n.lo_z};
         const float* hi[3] = {n.hi_x, n.hi_y, n.hi_z};
         F8 t_near = tmin, t_far(far_bound);
@@ -587,10 +594,16 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
 template <int K, bool kAny>
 void trace_packet(const Data& d, const RayK<K>& rays, const vbool<K>& active, HitK<K>& hit,
                   vbool<K>& occluded, bvh::TraversalStats* stats) {
-    if (d.config.wide_packets)
-        traverse_packet_wide<K, kAny>(d, rays, active, hit, occluded, stats);
-    else
-        traverse_packet<K, kAny>(d, rays, active, hit, occluded, stats);
+    if (stats) {
+        if (d.config.wide_packets)
+            traverse_packet_wide<K, kAny, true>(d, rays, active, hit, occluded, stats);
+        else
+            traverse_packet<K, kAny, true>(d, rays, active, hit, occluded, stats);
+    } else if (d.config.wide_packets) {
+        traverse_packet_wide<K, kAny, false>(d, rays, active, hit, occluded, stats);
+    } else {
+        traverse_packet<K, kAny, false>(d, rays, active, hit, occluded, stats);
+    }
 }
 
 /// Whether the active rays share one octant of directions. Packets that do not (incoherent rays,
@@ -764,7 +777,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
 }
 
 Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
-    PIPS_STAT(stats, rays, 1);
+    if (stats) stats->rays += 1;
     const bool valid = finite_rays<1>(ray);
     Hit h = miss_hits<1>(valid ? ray.tmax : kInf);
     if (data_->nodes.empty() || !valid) return h;
@@ -780,15 +793,12 @@ bvh::TraversalStats Geometry::count1(const Ray& ray) const {
     if (data_->nodes.empty() || !finite_rays<1>(ray)) return s;
     Ray r = ray;
     Hit h = miss_hits<1>(ray.tmax);
-    if (data_->wide.empty())
-        traverse1<false>(*data_, r, 0, h, &s); // counts only where PIPS_STATS is defined
-    else
-        traverse_wide1<false, true>(*data_, r, h, &s);
+    trace1<false>(*data_, r, h, &s);
     return s;
 }
 
 bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {
-    PIPS_STAT(stats, rays, 1);
+    if (stats) stats->rays += 1;
     if (data_->nodes.empty() || !finite_rays<1>(ray)) return false;
     Ray r = ray;
     Hit h;
@@ -800,7 +810,7 @@ HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
                             bvh::TraversalStats* stats) const {
     const vbool<K> live = active & finite_rays<K>(rays);
     HitK<K> h = miss_hits<K>(select(live, rays.tmax, vfloat<K>(kInf)));
-    PIPS_STAT(stats, rays, std::uint64_t(count(live)));
+    if (stats) stats->rays += std::uint64_t(count(live));
     if (data_->nodes.empty() || none(live)) return h;
     if (!coherent<K>(rays, live)) {
         Ray one[K];
@@ -832,7 +842,7 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
                             bvh::TraversalStats* stats) const {
     const vbool<K> live = active & finite_rays<K>(rays);
     vbool<K> result = live & !live;
-    PIPS_STAT(stats, rays, std::uint64_t(count(live)));
+    if (stats) stats->rays += std::uint64_t(count(live));
     if (data_->nodes.empty() || none(live)) return result;
     if (!coherent<K>(rays, live)) {
         Ray one[K];

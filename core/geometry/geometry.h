@@ -40,10 +40,10 @@ public:
 
     /// Closest hit in (ray.tmin, ray.tmax]; hit.prim = -1 and hit.t = ray.tmax when none. A ray
     /// with a non-finite origin, direction or tmin, a NaN tmax, or a zero direction hits nothing
-    /// (t = +inf). Triangles with a non-finite vertex are dropped by build.
+    /// (t = +inf). Triangles with a non-finite vertex are dropped by build. With stats, the
+    /// traversal's work is added to it (a counting instantiation of the kernel; without, none).
     Hit intersect1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;
-    /// The work of intersect1 on this ray, counted in any build: node visits and primitive
-    /// tests (for the cost AOV; the kernels themselves count only with PIPS_STATS).
+    /// The work of intersect1 on this ray: node visits and primitive tests (the cost AOV).
     bvh::TraversalStats count1(const Ray& ray) const;
     /// Whether anything is hit in (ray.tmin, ray.tmax].
     bool occluded1(const Ray& ray, bvh::TraversalStats* stats = nullptr) const;

@@ -1,4 +1,5 @@
-// core/bvh/stats.h: traversal statistics count in PIPS_STATS builds and cost nothing otherwise.
+// core/bvh/stats.h: the kernels count their work when given a TraversalStats, in any build, and
+// give the same hits with and without one.
 
 #include "core/geometry/geometry.h"
 
@@ -6,32 +7,47 @@
 
 using namespace pips;
 
-TEST_CASE("traversal statistics are counted only in PIPS_STATS builds", "[bvh][stats]") {
+TEST_CASE("traversal statistics are counted when asked, with the same hits", "[bvh][stats]") {
     GeometryInput in;
     for (int i = 0; i < 64; ++i) {
         const float x = float(i);
         in.triangles.push_back({{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
     }
     const Geometry g = Geometry::build(in);
-    bvh::TraversalStats single, packet;
-    const Hit h = g.intersect1(Ray{{10.2f, 0.2f, 5}, {0, 0, -1}, 0, kInf}, &single);
+    bvh::TraversalStats single, packet, shadow;
+    const Ray ray{{10.2f, 0.2f, 5}, {0, 0, -1}, 0, kInf};
+    const Hit h = g.intersect1(ray, &single);
     REQUIRE(h.prim == 10);
+    CHECK(g.intersect1(ray).t == h.t);
+    CHECK(single.rays == 1);
+    CHECK(single.node_visits > 0);
+    CHECK(single.prim_tests > 0);
+    // count1 is the same count.
+    const bvh::TraversalStats c = g.count1(ray);
+    CHECK(c.node_visits == single.node_visits);
+    CHECK(c.prim_tests == single.prim_tests);
+
     RayK<W> rays{Vec3v<W>(Vec3{10.2f, 0.2f, 5}), Vec3v<W>(Vec3{0, 0, -1}), vfloat<W>(0.0f),
                  vfloat<W>(kInf)};
     const HitK<W> hk = g.intersect<W>(rays, first_lanes<W>(W), &packet);
     REQUIRE(lane(hk.prim, W - 1) == 10);
-#if defined(PIPS_STATS)
-    CHECK(single.rays == 1);
-    CHECK(single.node_visits > 0);
-    CHECK(single.prim_tests > 0);
+    CHECK(lane(g.intersect<W>(rays, first_lanes<W>(W)).t, 0) == lane(hk.t, 0));
     CHECK(packet.rays == std::uint64_t(W));
     CHECK(packet.packet_steps > 0);
     CHECK(packet.active_lanes > 0);
     CHECK(packet.active_lanes <= packet.packet_steps * std::uint64_t(W));
-#else
-    // Compiled out: the kernels never touch the counters.
-    CHECK(single.rays == 0);
-    CHECK(single.node_visits == 0);
-    CHECK(packet.packet_steps == 0);
-#endif
+    // All lanes take the same path: every step has every lane active, and each lane counts the
+    // single ray's primitive tests.
+    CHECK(packet.active_lanes == packet.packet_steps * std::uint64_t(W));
+    CHECK(packet.prim_tests == single.prim_tests * std::uint64_t(W));
+
+    const vbool<W> blocked = g.occluded<W>(rays, first_lanes<W>(3), &shadow);
+    CHECK(movemask(blocked) == 0b111u);
+    CHECK(shadow.rays == 3);
+    CHECK(shadow.prim_tests > 0);
+
+    // Without a stats pointer nothing is written anywhere: a second struct stays zero.
+    bvh::TraversalStats untouched;
+    (void)g.intersect1(ray, nullptr);
+    CHECK(untouched.rays == 0);
 }
