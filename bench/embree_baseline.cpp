@@ -2,6 +2,7 @@
 
 #if defined(PIPS_HAVE_EMBREE)
 
+#include <bit>
 #include <cstring>
 #include <mutex>
 
@@ -34,7 +35,8 @@ RTCRay ray1(const RayStream& rays, std::size_t i) {
 }
 
 /// The 16 rays at first, copied field by field (both sides are SoA), with Embree's valid mask.
-void ray16(const RayStream& rays, std::size_t first, RTCRay16& r, int valid[kPacket]) {
+void ray16(const RayStream& rays, std::size_t first, RTCRay16& r, int valid[kPacket],
+           const std::uint8_t* live) {
     const std::size_t bytes = kPacket * sizeof(float);
     std::memcpy(r.org_x, &rays.ox[first], bytes), std::memcpy(r.org_y, &rays.oy[first], bytes);
     std::memcpy(r.org_z, &rays.oz[first], bytes), std::memcpy(r.tnear, &rays.tmin[first], bytes);
@@ -42,12 +44,93 @@ void ray16(const RayStream& rays, std::size_t first, RTCRay16& r, int valid[kPac
     std::memcpy(r.dir_z, &rays.dz[first], bytes), std::memcpy(r.tfar, &rays.tmax[first], bytes);
     for (std::size_t l = 0; l < kPacket; ++l) {
         r.time[l] = 0.0f, r.mask[l] = ~0u, r.id[l] = 0, r.flags[l] = 0;
-        valid[l] = first + l < rays.size() ? -1 : 0;
+        valid[l] = first + l < rays.size() && (!live || live[first + l]) ? -1 : 0;
     }
 }
 
-std::int32_t prim_of(unsigned geom_id, unsigned prim_id) {
-    return geom_id == RTC_INVALID_GEOMETRY_ID ? -1 : std::int32_t(prim_id);
+constexpr unsigned kTriangleGeometry = 0, kShapeGeometry = 1;
+
+void shape_bounds(const RTCBoundsFunctionArguments* args) {
+    const auto* shapes = static_cast<const Geometry*>(args->geometryUserPtr);
+    const AABB b = shapes[args->primID].bounds();
+    RTCBounds* o = args->bounds_o;
+    o->lower_x = b.lo.x, o->lower_y = b.lo.y, o->lower_z = b.lo.z;
+    o->upper_x = b.hi.x, o->upper_y = b.hi.y, o->upper_z = b.hi.z;
+}
+
+Ray lane_ray(RTCRayN* r, unsigned n, unsigned i) {
+    return {{RTCRayN_org_x(r, n, i), RTCRayN_org_y(r, n, i), RTCRayN_org_z(r, n, i)},
+            {RTCRayN_dir_x(r, n, i), RTCRayN_dir_y(r, n, i), RTCRayN_dir_z(r, n, i)},
+            RTCRayN_tnear(r, n, i),
+            RTCRayN_tfar(r, n, i)};
+}
+
+/// Embree's N rays as one pips packet, for N = W (both SoA with stride N).
+RayK<W> packet_ray(RTCRayN* r) {
+    const float* f = reinterpret_cast<const float*>(r);
+    return {{load<W>(f), load<W>(f + W), load<W>(f + 2 * W)},
+            {load<W>(f + 4 * W), load<W>(f + 5 * W), load<W>(f + 6 * W)},
+            load<W>(f + 3 * W),
+            load<W>(f + 8 * W)};
+}
+
+vbool<W> valid_lanes(const int* valid) {
+    std::uint32_t bits = 0;
+    for (int l = 0; l < W; ++l) bits |= std::uint32_t(valid[l] == -1) << l;
+    return lane_mask<W>(bits);
+}
+
+void store_hit(RTCRayHitN* rh, unsigned n, unsigned i, const Hit& h, unsigned prim,
+               const RTCIntersectContext* context) {
+    RTCRayN* r = RTCRayHitN_RayN(rh, n);
+    RTCHitN* hit = RTCRayHitN_HitN(rh, n);
+    RTCRayN_tfar(r, n, i) = h.t;
+    RTCHitN_Ng_x(hit, n, i) = h.ng.x, RTCHitN_Ng_y(hit, n, i) = h.ng.y;
+    RTCHitN_Ng_z(hit, n, i) = h.ng.z;
+    // u and v carry pips' ids of the hit (for a CSG tree, its leaf's source), which Embree
+    // passes through untouched for user geometry: store_ids reads them back.
+    RTCHitN_u(hit, n, i) = int_as_float(h.kind), RTCHitN_v(hit, n, i) = int_as_float(h.prim);
+    RTCHitN_primID(hit, n, i) = prim, RTCHitN_geomID(hit, n, i) = kShapeGeometry;
+    RTCHitN_instID(hit, n, i, 0) = context->instID[0];
+}
+
+void shape_intersect(const RTCIntersectFunctionNArguments* args) {
+    const Geometry& s = static_cast<const Geometry*>(args->geometryUserPtr)[args->primID];
+    const unsigned n = args->N;
+    RTCRayN* r = RTCRayHitN_RayN(args->rayhit, n);
+    if (n == unsigned(W)) {
+        const vbool<W> valid = valid_lanes(args->valid);
+        const HitK<W> h = s.intersect<W>(packet_ray(r), valid);
+        const std::uint32_t bits = movemask(valid & float_mask(h.prim >= vint<W>(0)));
+        for (std::uint32_t b = bits; b; b &= b - 1) {
+            const int l = std::countr_zero(b);
+            Hit one;
+            one.t = lane(h.t, l), one.ng = lane(h.ng, l);
+            one.kind = lane(h.kind, l), one.prim = lane(h.prim, l);
+            store_hit(args->rayhit, n, unsigned(l), one, args->primID, args->context);
+        }
+        return;
+    }
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] != -1) continue;
+        const Hit h = s.intersect1(lane_ray(r, n, i));
+        if (h.prim >= 0) store_hit(args->rayhit, n, i, h, args->primID, args->context);
+    }
+}
+
+void shape_occluded(const RTCOccludedFunctionNArguments* args) {
+    const Geometry& s = static_cast<const Geometry*>(args->geometryUserPtr)[args->primID];
+    const unsigned n = args->N;
+    if (n == unsigned(W)) {
+        const vbool<W> valid = valid_lanes(args->valid);
+        const std::uint32_t bits = movemask(s.occluded<W>(packet_ray(args->ray), valid));
+        for (std::uint32_t b = bits; b; b &= b - 1)
+            RTCRayN_tfar(args->ray, n, unsigned(std::countr_zero(b))) = -kInf;
+        return;
+    }
+    for (unsigned i = 0; i < n; ++i)
+        if (args->valid[i] == -1 && s.occluded1(lane_ray(args->ray, n, i)))
+            RTCRayN_tfar(args->ray, n, i) = -kInf;
 }
 
 } // namespace
@@ -66,10 +149,33 @@ std::string embree_summary() {
 }
 
 EmbreeScene::EmbreeScene(const std::vector<TriangleInput>& triangles) {
+    scene_ = rtcNewScene(embree_device());
+    try {
+        add_triangles(triangles);
+        commit();
+    } catch (...) {
+        rtcReleaseScene(scene_);
+        throw;
+    }
+}
+
+EmbreeScene::EmbreeScene(const GeometryInput& input) {
+    scene_ = rtcNewScene(embree_device());
+    try {
+        add_triangles(input.triangles);
+        add_shapes(input);
+        commit();
+    } catch (...) {
+        rtcReleaseScene(scene_);
+        throw;
+    }
+}
+
+void EmbreeScene::add_triangles(const std::vector<TriangleInput>& triangles) {
     const RTCDevice device = embree_device();
-    scene_ = rtcNewScene(device);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
     rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_NONE);
+    if (triangles.empty()) return;
     const RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
     // New buffers rather than shared ones: Embree pads them for its 16-byte vertex loads, which
@@ -83,7 +189,6 @@ EmbreeScene::EmbreeScene(const std::vector<TriangleInput>& triangles) {
     if (!vertices || !indices) {
         const Error e = embree_error("rtcSetNewGeometryBuffer", rtcGetDeviceError(device));
         rtcReleaseGeometry(geometry);
-        rtcReleaseScene(scene_);
         throw e;
     }
     for (std::size_t k = 0; k < triangles.size(); ++k) {
@@ -94,14 +199,60 @@ EmbreeScene::EmbreeScene(const std::vector<TriangleInput>& triangles) {
         for (unsigned i = 0; i < 3; ++i) indices[3 * k + i] = unsigned(3 * k + i);
     }
     rtcCommitGeometry(geometry);
-    rtcAttachGeometry(scene_, geometry);
+    rtcAttachGeometryByID(scene_, geometry, kTriangleGeometry);
     rtcReleaseGeometry(geometry);
+}
+
+void EmbreeScene::add_shapes(const GeometryInput& input) {
+    auto one = [&](const GeometryInput& g) { shapes_.push_back(Geometry::build(g)); };
+    for (std::size_t i = 0; i < input.spheres.size(); ++i) {
+        GeometryInput g;
+        g.spheres.push_back(input.spheres[i]);
+        one(g);
+    }
+    for (std::size_t i = 0; i < input.cylinders.size(); ++i) {
+        GeometryInput g;
+        g.cylinders.push_back(input.cylinders[i]);
+        one(g);
+    }
+    for (std::size_t i = 0; i < input.boxes.size(); ++i) {
+        GeometryInput g;
+        g.boxes.push_back(input.boxes[i]);
+        one(g);
+    }
+    for (std::size_t i = 0; i < input.csg.size(); ++i) {
+        GeometryInput g;
+        g.csg.push_back(input.csg[i]);
+        one(g);
+    }
+    if (shapes_.empty()) return;
+    const RTCGeometry geometry = rtcNewGeometry(embree_device(), RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geometry, unsigned(shapes_.size()));
+    rtcSetGeometryUserData(geometry, shapes_.data());
+    rtcSetGeometryBoundsFunction(geometry, shape_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(geometry, shape_intersect);
+    rtcSetGeometryOccludedFunction(geometry, shape_occluded);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(scene_, geometry, kShapeGeometry);
+    rtcReleaseGeometry(geometry);
+}
+
+void EmbreeScene::commit() {
     rtcCommitScene(scene_);
     // rtcGetDeviceError reads and clears the first error since the last call.
-    if (const RTCError code = rtcGetDeviceError(device); code != RTC_ERROR_NONE) {
-        const Error e = embree_error("building the scene", code);
-        rtcReleaseScene(scene_);
-        throw e;
+    if (const RTCError code = rtcGetDeviceError(embree_device()); code != RTC_ERROR_NONE)
+        throw embree_error("building the scene", code);
+}
+
+void EmbreeScene::store_ids(HitStream& hits, std::size_t i, unsigned geom_id,
+                            unsigned prim_id) const {
+    if (geom_id == RTC_INVALID_GEOMETRY_ID) {
+        hits.prim[i] = -1, hits.kind[i] = 0;
+    } else if (geom_id == kShapeGeometry) {
+        hits.kind[i] = float_as_int(hits.u[i]), hits.prim[i] = float_as_int(hits.v[i]);
+        hits.u[i] = hits.v[i] = 0.0f;
+    } else {
+        hits.prim[i] = std::int32_t(prim_id), hits.kind[i] = std::int32_t(PrimKind::triangle);
     }
 }
 
@@ -116,27 +267,29 @@ AABB EmbreeScene::bounds() const {
 }
 
 void EmbreeScene::intersect1(const RayStream& rays, std::size_t first, std::size_t last,
-                             HitStream& hits, Coherence coherence) const {
+                             HitStream& hits, Coherence coherence, const std::uint8_t* live) const {
     RTCIntersectContext c = context(coherence);
     for (std::size_t i = first; i < last && i < rays.size(); ++i) {
+        if (live && !live[i]) continue;
         RTCRayHit rh;
         rh.ray = ray1(rays, i);
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(scene_, &c, &rh);
         hits.t[i] = rh.ray.tfar, hits.u[i] = rh.hit.u, hits.v[i] = rh.hit.v;
-        hits.prim[i] = prim_of(rh.hit.geomID, rh.hit.primID), hits.kind[i] = 0;
+        store_ids(hits, i, rh.hit.geomID, rh.hit.primID);
         hits.ngx[i] = rh.hit.Ng_x, hits.ngy[i] = rh.hit.Ng_y, hits.ngz[i] = rh.hit.Ng_z;
     }
 }
 
 void EmbreeScene::intersect16(const RayStream& rays, std::size_t first, std::size_t last,
-                              HitStream& hits, Coherence coherence) const {
+                              HitStream& hits, Coherence coherence,
+                              const std::uint8_t* live) const {
     RTCIntersectContext c = context(coherence);
     for (std::size_t p = first; p < last; p += kPacket) {
         RTCRayHit16 rh;
         alignas(64) int valid[kPacket];
-        ray16(rays, p, rh.ray, valid);
+        ray16(rays, p, rh.ray, valid, live);
         for (std::size_t l = 0; l < kPacket; ++l)
             rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID,
             rh.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
@@ -147,16 +300,17 @@ void EmbreeScene::intersect16(const RayStream& rays, std::size_t first, std::siz
         std::memcpy(&hits.ngy[p], rh.hit.Ng_y, bytes),
             std::memcpy(&hits.ngz[p], rh.hit.Ng_z, bytes);
         for (std::size_t l = 0; l < kPacket; ++l) {
-            hits.prim[p + l] = prim_of(rh.hit.geomID[l], rh.hit.primID[l]);
-            hits.kind[p + l] = 0;
+            store_ids(hits, p + l, rh.hit.geomID[l], rh.hit.primID[l]);
         }
     }
 }
 
 void EmbreeScene::occluded1(const RayStream& rays, std::size_t first, std::size_t last,
-                            std::vector<std::uint8_t>& occluded, Coherence coherence) const {
+                            std::vector<std::uint8_t>& occluded, Coherence coherence,
+                            const std::uint8_t* live) const {
     RTCIntersectContext c = context(coherence);
     for (std::size_t i = first; i < last && i < rays.size(); ++i) {
+        if (live && !live[i]) continue;
         RTCRay r = ray1(rays, i);
         rtcOccluded1(scene_, &c, &r);
         occluded[i] = r.tfar < 0.0f; // Embree sets tfar to -inf where something was hit
@@ -164,12 +318,13 @@ void EmbreeScene::occluded1(const RayStream& rays, std::size_t first, std::size_
 }
 
 void EmbreeScene::occluded16(const RayStream& rays, std::size_t first, std::size_t last,
-                             std::vector<std::uint8_t>& occluded, Coherence coherence) const {
+                             std::vector<std::uint8_t>& occluded, Coherence coherence,
+                             const std::uint8_t* live) const {
     RTCIntersectContext c = context(coherence);
     for (std::size_t p = first; p < last; p += kPacket) {
         RTCRay16 r;
         alignas(64) int valid[kPacket];
-        ray16(rays, p, r, valid);
+        ray16(rays, p, r, valid, live);
         rtcOccluded16(valid, scene_, &c, &r);
         for (std::size_t l = 0; l < kPacket; ++l) occluded[p + l] = valid[l] && r.tfar[l] < 0.0f;
     }

@@ -13,6 +13,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "core/geometry/geometry.h"
 #include "core/geometry/ray_stream.h"
 #include "core/geometry/shapes.h"
 #include "core/math/aabb.h"
@@ -41,6 +42,13 @@ public:
     /// Creates, fills and commits the scene: what the build benchmark times. Throws pips::Error
     /// with Embree's error code if any step fails.
     explicit EmbreeScene(const std::vector<TriangleInput>& triangles);
+    /// A whole scene: its triangles as above (geometry 0), and every other primitive (sphere,
+    /// cylinder, box, CSG tree) as one primitive of an Embree user geometry (geometry 1) whose
+    /// callbacks trace a pips Geometry of that primitive alone: pips' own shape and CSG code on
+    /// both sides, so a comparison measures the BVHs and the triangle tests. User-geometry hits
+    /// report the primitive's kind and its index in its kind's input list, as pips does for
+    /// shapes (for a CSG tree: the tree's index, not the leaf's source).
+    explicit EmbreeScene(const GeometryInput& input);
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
     ~EmbreeScene();
@@ -51,19 +59,31 @@ public:
     // padded size). Closest hits go to hits as pips stores them, except that ng is Embree's
     // unnormalised Ng (which points along (v1 - v0) x (v2 - v0), as pips' does): t is the hit
     // distance, or tmax for a miss, with prim -1. Any-hit results go to occluded as 0 or 1.
+    // Where live is given, only rays with live[i] != 0 are traced (the others are left as they
+    // are, and masked invalid in 16-ray packets).
 
     void intersect1(const RayStream& rays, std::size_t first, std::size_t last, HitStream& hits,
-                    Coherence coherence) const;
+                    Coherence coherence, const std::uint8_t* live = nullptr) const;
     /// rtcIntersect16 per 16 consecutive rays; padding rays are masked invalid.
     void intersect16(const RayStream& rays, std::size_t first, std::size_t last, HitStream& hits,
-                     Coherence coherence) const;
+                     Coherence coherence, const std::uint8_t* live = nullptr) const;
     void occluded1(const RayStream& rays, std::size_t first, std::size_t last,
-                   std::vector<std::uint8_t>& occluded, Coherence coherence) const;
+                   std::vector<std::uint8_t>& occluded, Coherence coherence,
+                   const std::uint8_t* live = nullptr) const;
     void occluded16(const RayStream& rays, std::size_t first, std::size_t last,
-                    std::vector<std::uint8_t>& occluded, Coherence coherence) const;
+                    std::vector<std::uint8_t>& occluded, Coherence coherence,
+                    const std::uint8_t* live = nullptr) const;
 
 private:
+    void add_triangles(const std::vector<TriangleInput>& triangles);
+    void add_shapes(const GeometryInput& input);
+    void commit();
+    /// A hit's pips ids: triangles as given, user-geometry hits their shape's kind and index.
+    void store_ids(HitStream& hits, std::size_t i, unsigned geom_id, unsigned prim_id) const;
+
     RTCScene scene_ = nullptr;
+    /// The non-triangle primitives behind the user geometry, each a Geometry of its own.
+    std::vector<Geometry> shapes_;
 };
 
 } // namespace pips::bench

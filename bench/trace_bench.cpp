@@ -19,12 +19,11 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/ray_sets.h"
+#include "bench/trace_check.h"
 
 namespace pips::bench {
 
@@ -67,14 +66,6 @@ bool any_hit(RaySet set) {
     return set == RaySet::shadow;
 }
 
-/// What a kernel writes: closest hits, or one occlusion byte per ray.
-struct Results {
-    HitStream hits;
-    std::vector<std::uint8_t> occluded;
-
-    explicit Results(std::size_t padded) : occluded(padded, 0) { hits.resize(padded); }
-};
-
 /// A scene with everything its trace benchmarks share: the pips and Embree acceleration
 /// structures, the ray sets and the reference results.
 struct TraceScene {
@@ -93,22 +84,6 @@ struct TraceScene {
         return *reference[int(set)];
     }
 };
-
-/// The scalar reference over a whole ray set, in parallel (each ray is independent, so the
-/// result does not depend on the split).
-std::unique_ptr<Results> reference_results(const Geometry& geometry, const RayStream& rays,
-                                           bool any) {
-    auto out = std::make_unique<Results>(rays.padded_size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 4096), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (any)
-                out->occluded[i] = geometry.occluded1(rays.ray(i));
-            else
-                out->hits.store(i, geometry.intersect1(rays.ray(i)));
-        }
-    });
-    return out;
-}
 
 std::unique_ptr<TraceScene> make_trace_scene(std::string_view name) {
     auto s = std::make_unique<TraceScene>();
@@ -191,50 +166,6 @@ void trace(const TraceScene& s, RaySet set, Kernel kernel, std::size_t first, st
 #endif
         return;
     }
-}
-
-/// How a kernel's results over the whole set compare with the reference.
-struct Verdict {
-    std::string error; ///< empty when the kernel may be timed
-    double hits = 0, reference_hits = 0;
-    double hit_mismatches = 0;  ///< rays that one hits and the other misses (or occlusion differs)
-    double prim_mismatches = 0; ///< rays both hit, on different primitives
-    bvh::TraversalStats stats;  ///< of a counting pass (pips kernels)
-};
-
-bool hit_at(const Results& r, std::size_t i, bool any) {
-    return any ? r.occluded[i] != 0 : r.hits.prim[i] >= 0;
-}
-
-Verdict compare(const Results& got, const Results& ref, std::size_t count, bool any,
-                bool watertight) {
-    constexpr double kTolerance = 1e-4;
-    Verdict v;
-    double both = 0, sum_t = 0, ref_sum_t = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        const bool g = hit_at(got, i, any), r = hit_at(ref, i, any);
-        v.hits += g, v.reference_hits += r, v.hit_mismatches += g != r;
-        if (any || !g || !r) continue;
-        ++both;
-        sum_t += got.hits.t[i], ref_sum_t += ref.hits.t[i];
-        v.prim_mismatches += got.hits.prim[i] != ref.hits.prim[i];
-    }
-    auto fail = [&](const std::string& what) {
-        v.error = what + " (hits " + std::to_string(std::int64_t(v.hits)) + ", reference " +
-                  std::to_string(std::int64_t(v.reference_hits)) + ")";
-    };
-    if (watertight) {
-        if (v.hits != v.reference_hits)
-            fail("hit count differs from the scalar reference");
-        else if (v.hit_mismatches + v.prim_mismatches > kTolerance * double(count))
-            fail("more than 0.01% of the rays differ from the scalar reference");
-    } else if (std::abs(v.hits - v.reference_hits) > kTolerance * v.reference_hits) {
-        fail("hit count differs from the scalar reference by more than 0.01%");
-    }
-    if (v.error.empty() && std::abs(sum_t - ref_sum_t) > kTolerance * std::abs(ref_sum_t))
-        fail("sum of hit distances differs from the scalar reference by more than 1e-4: " +
-             std::to_string(sum_t) + " against " + std::to_string(ref_sum_t));
-    return v;
 }
 
 /// The kernel's verdict on the set, computed on first use by a single-threaded pass over every

@@ -65,8 +65,8 @@ ShapeShading shape_shading(const Shape& s) {
 
 } // namespace
 
-World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildReport* report,
-                    const CompileOptions& options) {
+WorldInput compile_world_input(const Description& d, const WarningSink& warn,
+                               const CompileOptions& options) {
     OnceWarner once(warn, d.source);
     WorldInput w;
     w.name = d.source;
@@ -260,7 +260,12 @@ World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildRep
         w.lights.push_back({w.camera.position, {1, 1, 1}});
         once("headlight", {}, "no lights: a headlight at the camera");
     }
-    return build_world(std::move(w), {}, report);
+    return w;
+}
+
+World compile_scene(const Description& d, const WarningSink& warn, bvh::BuildReport* report,
+                    const CompileOptions& options) {
+    return build_world(compile_world_input(d, warn, options), {}, report);
 }
 
 } // namespace pips::scene

@@ -32,4 +32,9 @@ struct CompileOptions {
 World compile_scene(const Description& d, const WarningSink& warn = {},
                     bvh::BuildReport* report = nullptr, const CompileOptions& options = {});
 
+/// compile_scene up to the BVH: the primitives, materials, lights and camera build_world takes
+/// (what the build benchmarks build from). Throws and warns as compile_scene does.
+WorldInput compile_world_input(const Description& d, const WarningSink& warn = {},
+                               const CompileOptions& options = {});
+
 } // namespace pips::scene

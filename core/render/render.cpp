@@ -95,6 +95,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         WaveCounters counters;
         WaveSettings ws{settings.max_depth, settings.cutoff, settings.shadow_samples,
                         settings.shadow_refine, settings.schlick};
+        ws.log = settings.ray_log;
         if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
         shade_waves(world, camera, ws, out, counters);
         shadow += counters.shadow;

@@ -13,6 +13,8 @@
 
 namespace pips {
 
+class RayLog;
+
 struct RenderSettings {
     AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
     int max_depth = 8;            ///< bounces (mirror or refraction) after the camera ray
@@ -28,6 +30,8 @@ struct RenderSettings {
     /// "normal", "albedo" (the material's diffuse colour), "cost" (BVH node visits plus
     /// primitive tests).
     std::vector<std::string> aovs;
+    /// Records the streams the render traces (WaveSettings::log); null: none.
+    RayLog* ray_log = nullptr;
 };
 
 inline constexpr int kSppBins = 6; ///< 1, 4, 16, 64, 256, 1024 samples per pixel

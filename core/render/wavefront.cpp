@@ -8,6 +8,7 @@
 #include "core/math/offset.h"
 #include "core/render/light.h"
 #include "core/render/optics.h"
+#include "core/render/ray_log.h"
 #include "core/render/sample_hash.h"
 
 namespace pips {
@@ -69,7 +70,7 @@ struct Scratch {
     std::vector<const Material*> material;
     std::vector<Vec3> normal;
     std::vector<float> cone_width; ///< the ray cone's width at the hit (secondary rays start so)
-    MapBatch mapped;                      ///< the wave's hits on mapped materials
+    MapBatch mapped;               ///< the wave's hits on mapped materials
     std::vector<std::uint32_t> mapped_of; ///< the wave ray of each mapped entry
 };
 
@@ -113,8 +114,9 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
 /// the diffuse colour of every transparent surface it passes (at most kMaxShadowSurfaces). In
 /// scenes without transparent materials, the any-hit kernel alone.
 void transmittance(const World& world, bool transparent_scene, const RayStream& rays, Scratch& sc,
-                   WaveCounters& counters) {
+                   WaveCounters& counters, RayLog* log) {
     const std::size_t n = rays.size();
+    if (log) log->record(RayLog::Kind::shadow, rays);
     sc.transmitted.assign(n, Vec3{0, 0, 0});
     counters.shadow += n;
     if (!transparent_scene) {
@@ -164,9 +166,9 @@ void transmittance(const World& world, bool transparent_scene, const RayStream& 
 /// Traces the pushed area-light shadow rays and adds what gets through per point; a point's
 /// rays that carry different light (some blocked, some not, or through different thicknesses)
 /// mark it as in the penumbra.
-void trace_area_rays(const World& world, bool transparent_scene, Scratch& sc,
+void trace_area_rays(const World& world, bool transparent_scene, Scratch& sc, RayLog* log,
                      WaveCounters& counters) {
-    transmittance(world, transparent_scene, sc.area_rays, sc, counters);
+    transmittance(world, transparent_scene, sc.area_rays, sc, counters, log);
     for (std::size_t i = 0; i < sc.area_rays.size(); ++i) {
         const std::uint32_t a = sc.area_of[i];
         const Vec3& tr = sc.transmitted[i];
@@ -207,7 +209,7 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
     push_area_rays(world, sc, weak, 1, 0);
     std::vector<std::uint32_t> traced(count);
     for (std::size_t a = 0; a < count; ++a) traced[a] = sc.area_rays_of[a];
-    trace_area_rays(world, transparent_scene, sc, counters);
+    trace_area_rays(world, transparent_scene, sc, settings.log, counters);
     // Penumbra: the first rays did not all bring the same light (some reached the light and
     // some did not, or through different transparent surfaces).
     std::vector<std::uint32_t> penumbra;
@@ -216,7 +218,7 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
             penumbra.push_back(a);
     if (settings.shadow_refine > 1 && !penumbra.empty()) {
         push_area_rays(world, sc, penumbra, n * settings.shadow_refine, 1);
-        trace_area_rays(world, transparent_scene, sc, counters);
+        trace_area_rays(world, transparent_scene, sc, settings.log, counters);
     }
     for (std::size_t a = 0; a < count; ++a) {
         const AreaPoint& p = sc.area_points[a];
@@ -283,6 +285,9 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
     std::vector<AreaPoint>& area_points = scratch.area_points;
     for (int depth = 0; depth <= max_depth && wave.rays.size() > 0; ++depth) {
         area_points.clear();
+        if (settings.log)
+            settings.log->record(depth == 0 ? RayLog::Kind::camera : RayLog::Kind::secondary,
+                                 wave.rays);
         world.geometry.intersect(wave.rays, hits);
         surfaces(world, wave, settings.cone_spread, hits, scratch);
         for (Wave& s : scratch.shadow) s.clear();
@@ -358,7 +363,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
         }
         for (std::size_t j = 0; j < lights; ++j) {
             Wave& s = scratch.shadow[j];
-            transmittance(world, transparent_scene, s.rays, scratch, counters);
+            transmittance(world, transparent_scene, s.rays, scratch, counters, settings.log);
             for (std::size_t i = 0; i < s.rays.size(); ++i)
                 out[s.owner[i]] += s.weight[i] * scratch.transmitted[i];
         }

@@ -12,6 +12,8 @@
 
 namespace pips {
 
+class RayLog;
+
 struct WaveCounters {
     std::uint64_t shadow = 0;
     std::uint64_t reflection = 0;
@@ -37,6 +39,9 @@ struct WaveSettings {
     /// lookups blend the mip levels that width covers. 0: the finest level, unfiltered.
     /// Reflected and refracted rays carry the cone on from where they start.
     float cone_spread = 0.0f;
+    /// Where to record every stream traced (camera, shadow, bounce rays), for benchmarks that
+    /// replay them; null: nothing recorded.
+    RayLog* log = nullptr;
 };
 
 /// Shades the rays of `camera` (n = camera.size()) into out[0 .. n). A hit's colour is its

@@ -1,0 +1,374 @@
+// The seed scenes' own rays: scene/<scene>/<rays>/<kernel>. Each scene is rendered once (320x240,
+// 1-16 samples per pixel, default thresholds, one thread, so the log is the same every run) with
+// a RayLog, which keeps every stream the renderer traced: camera rays (closest hit), shadow rays
+// to point and area lights (any hit) and mirror and refraction rays (closest hit), up to 2^20
+// rays of each kind. The streams are replayed through pips' single-ray (pips1) and packet
+// (pipsK, W lanes, exactly as the renderer calls them) kernels and through Embree's
+// rtcIntersect1/16 and rtcOccluded1/16 on the same primitives: triangles as Embree triangles,
+// every other primitive (the card corners and the dice are CSG trees) as an Embree user
+// geometry that runs pips' own code for it (bench/embree_baseline.h), so both sides share the
+// shape code and differ in BVH traversal and triangle tests. 1 and 2 threads, each taking an
+// equal share of the replay's 16-ray packets.
+//
+// scene/<scene>/build/{pips,embree} times the acceleration structures' builds, every core.
+//
+// Checked before timing, as the card-pile trace benchmarks are (bench/trace_check.h): pips'
+// kernels against the scalar reference exactly, Embree to 0.01% of the hit count.
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include "bench/embree_baseline.h"
+#include "bench/trace_check.h"
+#include "core/render/ray_log.h"
+#include "core/render/render.h"
+#include "scene/card_textures.h"
+#include "scene/compile.h"
+#include "scene/seed_scenes.h"
+
+namespace pips::bench {
+
+namespace {
+
+enum class Rays { camera, shadow, secondary };
+constexpr Rays kRays[] = {Rays::camera, Rays::shadow, Rays::secondary};
+const char* name_of(Rays r) {
+    return r == Rays::camera ? "camera" : r == Rays::shadow ? "shadow" : "secondary";
+}
+bool any_hit(Rays r) {
+    return r == Rays::shadow;
+}
+
+enum class Kernel { pips1, pipsK, embree1, embree16 };
+const char* name_of(Kernel k) {
+    switch (k) {
+    case Kernel::pips1:
+        return "pips1";
+    case Kernel::pipsK:
+        return "pipsK";
+    case Kernel::embree1:
+        return "embree1";
+    case Kernel::embree16:
+        return "embree16";
+    }
+    return "";
+}
+bool is_embree(Kernel k) {
+    return k == Kernel::embree1 || k == Kernel::embree16;
+}
+
+constexpr std::size_t kLogLimit = std::size_t(1) << 20;
+constexpr int kWidth = 320, kHeight = 240, kSppMax = 16;
+
+/// The streams of one kind back to back, each starting at a multiple of 16 (so every packet
+/// holds the lanes the renderer's packet held); the gaps are padding rays with live = 0.
+struct Replay {
+    RayStream rays;
+    std::vector<std::uint8_t> live;
+    std::size_t count = 0; ///< live rays
+    std::size_t streams = 0;
+};
+
+Replay concatenate(const std::vector<RayStream>& streams) {
+    Replay r;
+    std::size_t total = 0;
+    for (const RayStream& s : streams) total += (s.size() + 15) / 16 * 16;
+    r.rays.reserve(total);
+    r.live.reserve(total);
+    const Ray padding{{0, 0, 0}, {0, 0, 1}, 1.0f, 0.0f};
+    for (const RayStream& s : streams) {
+        while (r.rays.size() % 16 != 0) r.rays.push(padding), r.live.push_back(0);
+        for (std::size_t i = 0; i < s.size(); ++i) r.rays.push(s.ray(i)), r.live.push_back(1);
+        r.count += s.size();
+    }
+    r.live.resize(r.rays.padded_size(), 0);
+    r.streams = streams.size();
+    return r;
+}
+
+struct SceneData {
+    GeometryInput input; ///< what the build benchmarks build
+    World world;
+    std::unique_ptr<EmbreeScene> embree;
+    Replay replay[3];
+    std::unique_ptr<Results> reference[3];
+    double render_rays = 0; ///< all rays of the recorded frame
+};
+
+std::unique_ptr<SceneData> make_scene(const std::string& name) {
+    auto s = std::make_unique<SceneData>();
+    WorldInput wi = scene::compile_world_input(scene::seed_scene(name, scene::texture_dir()));
+    s->input = wi.geometry;
+    s->world = build_world(std::move(wi));
+#if defined(PIPS_HAVE_EMBREE)
+    s->embree = std::make_unique<EmbreeScene>(s->input);
+#endif
+    RayLog log(kLogLimit);
+    RenderSettings settings;
+    settings.sampling.width = kWidth;
+    settings.sampling.height = kHeight;
+    settings.sampling.spp_max = kSppMax;
+    settings.ray_log = &log;
+    RenderReport report;
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        (void)render(s->world, settings, &report);
+    }
+    s->render_rays = double(report.camera_rays + report.shadow_rays + report.reflection_rays +
+                            report.refraction_rays);
+    const RayLog::Kind kinds[] = {RayLog::Kind::camera, RayLog::Kind::shadow,
+                                  RayLog::Kind::secondary};
+    for (int k = 0; k < 3; ++k) {
+        s->replay[k] = concatenate(log.streams(kinds[k]));
+        s->reference[k] = reference_results(s->world.geometry, s->replay[k].rays, any_hit(kRays[k]),
+                                            s->replay[k].live.data());
+    }
+    return s;
+}
+
+/// The scene's data, made on first use (the first caller builds while others wait) and kept.
+const SceneData& scene_data(const std::string& name) {
+    static std::mutex mutex;
+    static std::map<std::string, std::unique_ptr<SceneData>> scenes;
+    const std::lock_guard lock(mutex);
+    auto it = scenes.find(name);
+    if (it == scenes.end()) it = scenes.emplace(name, make_scene(name)).first;
+    return *it->second;
+}
+
+/// Runs the kernel over replay packets [first, last) (multiples of 16) into out; pips' kernels
+/// count into stats when it is not null.
+void trace(const SceneData& s, Rays set, Kernel kernel, std::size_t first, std::size_t last,
+           Results& out, bvh::TraversalStats* stats = nullptr) {
+    const Replay& r = s.replay[int(set)];
+    const RayStream& rays = r.rays;
+    const std::uint8_t* live = r.live.data();
+    const bool any = any_hit(set);
+    last = std::min(last, rays.padded_size());
+    switch (kernel) {
+    case Kernel::pips1:
+        for (std::size_t i = first; i < std::min(last, rays.size()); ++i) {
+            if (!live[i]) continue;
+            if (any)
+                out.occluded[i] = s.world.geometry.occluded1(rays.ray(i), stats);
+            else
+                out.hits.store(i, s.world.geometry.intersect1(rays.ray(i), stats));
+        }
+        return;
+    case Kernel::pipsK:
+        for (std::size_t p = first; p < last; p += W) {
+            std::uint32_t bits = 0;
+            for (int l = 0; l < W; ++l) bits |= std::uint32_t(live[p + std::size_t(l)]) << l;
+            if (!bits) continue;
+            const vbool<W> active = lane_mask<W>(bits);
+            if (any) {
+                const std::uint32_t hit =
+                    movemask(s.world.geometry.occluded<W>(rays.packet<W>(p), active, stats));
+                for (int l = 0; l < W; ++l) out.occluded[p + std::size_t(l)] = (hit >> l) & 1u;
+            } else {
+                out.hits.store<W>(p,
+                                  s.world.geometry.intersect<W>(rays.packet<W>(p), active, stats));
+            }
+        }
+        return;
+    case Kernel::embree1:
+    case Kernel::embree16:
+#if defined(PIPS_HAVE_EMBREE)
+    {
+        const Coherence c = set == Rays::secondary ? Coherence::incoherent : Coherence::coherent;
+        if (kernel == Kernel::embree1) {
+            if (any)
+                s.embree->occluded1(rays, first, last, out.occluded, c, live);
+            else
+                s.embree->intersect1(rays, first, last, out.hits, c, live);
+        } else {
+            if (any)
+                s.embree->occluded16(rays, first, last, out.occluded, c, live);
+            else
+                s.embree->intersect16(rays, first, last, out.hits, c, live);
+        }
+    }
+#endif
+        return;
+    }
+}
+
+const Verdict& verdict(const std::string& name, Rays set, Kernel kernel) {
+    static std::mutex mutex;
+    static std::map<std::string, Verdict> verdicts;
+    const SceneData& s = scene_data(name);
+    const std::string key = name + "/" + name_of(set) + "/" + name_of(kernel);
+    const std::lock_guard lock(mutex);
+    if (auto it = verdicts.find(key); it != verdicts.end()) return it->second;
+    const Replay& r = s.replay[int(set)];
+    Results got(r.rays.padded_size());
+    bvh::TraversalStats stats;
+    trace(s, set, kernel, 0, r.rays.padded_size(), got, is_embree(kernel) ? nullptr : &stats);
+    Verdict& v = verdicts[key] = compare(got, *s.reference[int(set)], r.rays.size(), any_hit(set),
+                                         !is_embree(kernel), r.live.data());
+    v.stats = stats;
+    if (v.error.empty() && r.count == 0)
+        v.error = name + " traces no " + name_of(set) + " rays (no mirror or transparent material)";
+    return v;
+}
+
+void trace_benchmark(benchmark::State& state, const std::string& name, Rays set, Kernel kernel) {
+    const SceneData* s = nullptr;
+    const Verdict* v = nullptr;
+    try {
+        s = &scene_data(name);
+        v = &verdict(name, set, kernel);
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    if (!v->error.empty()) {
+        state.SkipWithError(v->error.c_str());
+        return;
+    }
+    const Replay& r = s->replay[int(set)];
+    const std::size_t packets = r.rays.padded_size() / 16;
+    const auto share_begin = [&](int t) {
+        return 16 * (packets * std::size_t(t) / std::size_t(state.threads()));
+    };
+    const std::size_t first = share_begin(state.thread_index());
+    const std::size_t last = share_begin(state.thread_index() + 1);
+    std::size_t share = 0;
+    for (std::size_t i = first; i < last; ++i) share += r.live[i];
+    Results out(r.rays.padded_size());
+    for (auto _ : state) {
+        trace(*s, set, kernel, first, last, out);
+        benchmark::ClobberMemory();
+    }
+    state.counters["rays_per_second"] =
+        benchmark::Counter(double(share) * double(state.iterations()), benchmark::Counter::kIsRate);
+    if (state.thread_index() == 0) {
+        state.counters["rays"] = double(r.count);
+        state.counters["streams"] = double(r.streams);
+        state.counters["hits"] = v->hits;
+        state.counters["hit_mismatches"] = v->hit_mismatches;
+        state.counters["prim_mismatches"] = v->prim_mismatches;
+        const bvh::TraversalStats& t = v->stats;
+        if (!is_embree(kernel) && t.rays > 0) {
+            state.counters["nodes_per_ray"] = double(t.node_visits) / double(t.rays);
+            state.counters["prims_per_ray"] = double(t.prim_tests) / double(t.rays);
+            if (t.packet_steps > 0) {
+                state.counters["active_lanes_per_step"] =
+                    double(t.active_lanes) / double(t.packet_steps);
+                state.counters["active_lane_fraction"] =
+                    double(t.active_lanes) / (double(t.packet_steps) * double(W));
+            }
+        }
+    }
+}
+
+AABB input_bounds(const Geometry& g) {
+    return g.bounds();
+}
+
+void build_pips(benchmark::State& state, const std::string& name) {
+    const SceneData* s = nullptr;
+    try {
+        s = &scene_data(name);
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    bvh::BuildReport report;
+    {
+        const Geometry check = Geometry::build(s->input, {}, &report);
+        // shape_count: spheres, cylinders and boxes (CSG trees are counted by their leaves).
+        const std::size_t shapes =
+            s->input.spheres.size() + s->input.cylinders.size() + s->input.boxes.size();
+        if (check.triangle_count() != s->input.triangles.size() || check.shape_count() != shapes ||
+            report.leaves == 0) {
+            state.SkipWithError("Geometry::build lost primitives");
+            return;
+        }
+    }
+    Geometry geometry;
+    for (auto _ : state) {
+        geometry = Geometry::build(s->input);
+        state.PauseTiming(); // the tree's destruction is not part of the build
+        geometry = Geometry();
+        state.ResumeTiming();
+    }
+    state.counters["triangles"] = double(s->input.triangles.size());
+    state.counters["shapes"] = double(s->input.spheres.size() + s->input.cylinders.size() +
+                                      s->input.boxes.size() + s->input.csg.size());
+    state.counters["sah_cost"] = report.sah_cost;
+    state.counters["nodes"] = double(report.nodes);
+    state.counters["leaves"] = double(report.leaves);
+    state.counters["depth"] = report.depth;
+}
+
+#if defined(PIPS_HAVE_EMBREE)
+void build_embree(benchmark::State& state, const std::string& name) {
+    const SceneData* s = nullptr;
+    try {
+        s = &scene_data(name);
+        const EmbreeScene check(s->input);
+        const AABB a = check.bounds(), b = input_bounds(s->world.geometry);
+        const float slack = 1e-4f * max_component(b.diagonal());
+        for (int k = 0; k < 3; ++k)
+            if (std::abs(a.lo[k] - b.lo[k]) > slack || std::abs(a.hi[k] - b.hi[k]) > slack) {
+                state.SkipWithError("Embree's scene bounds differ from pips'");
+                return;
+            }
+    } catch (const std::exception& e) {
+        state.SkipWithError(e.what());
+        return;
+    }
+    std::optional<EmbreeScene> embree;
+    for (auto _ : state) {
+        embree.emplace(s->input);
+        state.PauseTiming();
+        embree.reset();
+        state.ResumeTiming();
+    }
+    state.counters["triangles"] = double(s->input.triangles.size());
+}
+#endif
+
+bool register_scene_benchmarks() {
+#if defined(PIPS_HAVE_EMBREE)
+    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK, Kernel::embree1, Kernel::embree16};
+#else
+    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK};
+#endif
+    for (const std::string& name : scene::seed_scene_names()) {
+        const std::string prefix = "scene/" + name + "/";
+        benchmark::RegisterBenchmark((prefix + "build/pips").c_str(), build_pips, name)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+#if defined(PIPS_HAVE_EMBREE)
+        benchmark::RegisterBenchmark((prefix + "build/embree").c_str(), build_embree, name)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+#endif
+        for (Rays set : kRays)
+            for (Kernel kernel : kKernels)
+                benchmark::RegisterBenchmark(
+                    (prefix + name_of(set) + "/" + name_of(kernel)).c_str(), trace_benchmark, name,
+                    set, kernel)
+                    ->Threads(1)
+                    ->Threads(2)
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMillisecond);
+    }
+    return true;
+}
+
+[[maybe_unused]] const bool registered = register_scene_benchmarks();
+
+} // namespace
+
+} // namespace pips::bench
