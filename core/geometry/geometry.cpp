@@ -390,9 +390,7 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
                                                       {p[6][i], p[7][i], p[8][i]})
                      : intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
             got = h.hit;
-            if constexpr (kAny) {
-                if (none(got)) continue;
-            }
+            if (none(got)) continue; // most tests: nothing to write
             t = h.t;
             if constexpr (!kAny) {
                 hit.u = select(got, h.u, hit.u);

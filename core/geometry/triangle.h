@@ -129,9 +129,7 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
                          (ts > tmin * adet) & (ts <= tmax * adet);
     // Most tests miss: the division is paid only when some lane hits (miss lanes' t, u, v are
     // unspecified).
-    if constexpr (K == 1) {
-        if (none(hit)) return {hit, zero, zero, zero};
-    }
+    if (none(hit)) return {hit, zero, zero, zero};
     const F inv_det = F(1.0f) / det;
     return {hit, t_scaled * inv_det, v * inv_det, w * inv_det};
 }
