@@ -4,12 +4,15 @@ namespace pips::bvh {
 
 namespace {
 
-/// An unused slot: a box at +inf on every axis. Its slab distances are +-inf of one sign per
-/// axis, so entry > exit for every finite ray. (An "inverted" box lo = +inf, hi = -inf would
-/// not do: its slabs span everything.)
+/// An unused slot: the inverted box lo = +inf, hi = -inf. The wide kernels (one ray and the
+/// packets' frustum) take each axis's near plane by the sign of the direction, lo for a positive
+/// one, so its entry distance is +inf and its exit -inf on every axis, whatever the signs, and
+/// no ray enters it, not even one with tmax = +inf. (A box at +inf on every axis would not do:
+/// for a ray with no negative component (+0 counts as positive) its entry and exit are both +inf,
+/// and +inf <= +inf lets an unbounded ray that hits nothing else into the slot.)
 void set_empty(WideNode& w, int i) {
     w.lo_x[i] = w.lo_y[i] = w.lo_z[i] = kInf;
-    w.hi_x[i] = w.hi_y[i] = w.hi_z[i] = kInf;
+    w.hi_x[i] = w.hi_y[i] = w.hi_z[i] = -kInf;
     w.child[i] = 0;
     w.meta[i] = 1; // a leaf of one primitive that no ray reaches (empty box)
 }

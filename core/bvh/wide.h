@@ -12,8 +12,9 @@ namespace pips::bvh {
 inline constexpr int kWide = 8;
 
 /// Child boxes in SoA; child[i] is a wide node index where meta[i] == 0, else a leaf: its first
-/// primitive, with meta[i] = count | kind << 8 as in Node. Unused slots have boxes at +inf
-/// on every axis, which no finite ray hits.
+/// primitive, with meta[i] = count | kind << 8 as in Node. Unused slots have the inverted box
+/// lo = +inf, hi = -inf, which no finite ray enters when its near plane per axis is chosen by the
+/// direction's sign, as the wide kernels do (a test of min and max slab distances would accept it).
 struct alignas(64) WideNode {
     float lo_x[kWide], lo_y[kWide], lo_z[kWide];
     float hi_x[kWide], hi_y[kWide], hi_z[kWide];

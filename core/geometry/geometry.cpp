@@ -489,12 +489,12 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
 /// reciprocals. One 8-wide test of those bounds culls the children that no ray can hit, and
 /// orders the rest by the bound on their entry distance, as one ray would. Rounding is monotone,
 /// so the bounds hold for the rounded per-lane distances too: a child that some lane's own box
-/// test accepts always passes the frustum test. Lanes are tested one by one only at leaves: a
-/// leaf child is pushed with the lanes whose own box test accepts it, and only those lanes test
-/// its primitives. (Testing the lanes at inner children too cost more than it saved: 0.8x on
-/// the card pile's camera rays; without the test at leaves, the loose frustum of shadow rays
-/// from spread origins tested 60 triangles per ray on the 1M-triangle pile instead of ~15.)
-/// Embree's coherent packet path traverses with a frustum too.
+/// test accepts always passes the frustum test. Lanes are tested one by one only at leaves: when
+/// a leaf is popped, the lanes whose own box test accepts it (against their current closest hit)
+/// test its primitives, and no others. (Testing the lanes at inner children too cost more than it
+/// saved: 0.8x on the card pile's camera rays; without the test at leaves, the loose frustum of
+/// shadow rays from spread origins tested 60 triangles per ray on the 1M-triangle pile instead of
+/// ~15.) Embree's coherent packet path traverses with a frustum too.
 template <int K, bool kAny, bool kCount>
 void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
                           vbool<K>& occluded, bvh::TraversalStats* stats) {
@@ -526,16 +526,23 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
     struct Entry {
         std::uint32_t child, meta;
         float near;
-        std::uint32_t lanes; ///< the lanes whose own box test accepted the child
+        std::uint32_t box; ///< a leaf's box: its parent's wide index times 8 plus its slot
     };
     Entry stack[bvh::kMaxDepth * bvh::kWide];
     int sp = 0;
-    stack[sp++] = {0, 0, -kInf, movemask(active)};
+    stack[sp++] = {0, 0, -kInf, 0};
     while (sp > 0) {
         const Entry e = stack[--sp];
         if (e.near > far_bound) continue;
         if (e.meta != 0) {
-            const vbool<K> live = active & lane_mask<K>(e.lanes) & (tmax >= F(e.near));
+            // The lanes whose own box test accepts the leaf, tested now rather than when it was
+            // pushed: with the closest hits found since, against a shorter tmax, and not at all
+            // for a leaf the frustum's far bound has culled by then.
+            const bvh::WideNode& parent = d.wide[e.box >> 3];
+            const int c = int(e.box & 7u);
+            const float clo[3] = {parent.lo_x[c], parent.lo_y[c], parent.lo_z[c]};
+            const float chi[3] = {parent.hi_x[c], parent.hi_y[c], parent.hi_z[c]};
+            const vbool<K> live = active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax);
             if (none(live)) continue;
             const int count = int(e.meta & 0xffu);
             PIPS_COUNT(packet_steps, 1);
@@ -573,14 +580,7 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
         while (bits) {
             const int c = std::countr_zero(bits);
             bits &= bits - 1;
-            std::uint32_t lanes = e.lanes;
-            if (n.meta[c] != 0) { // a leaf: its lanes, so no lane tests primitives it cannot reach
-                const float clo[3] = {n.lo_x[c], n.lo_y[c], n.lo_z[c]};
-                const float chi[3] = {n.hi_x[c], n.hi_y[c], n.hi_z[c]};
-                lanes &= movemask(active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax));
-                if (!lanes) continue;
-            }
-            Entry x{n.child[c], n.meta[c], dist[c], lanes};
+            Entry x{n.child[c], n.meta[c], dist[c], e.child * 8u + std::uint32_t(c)};
             int k = sp++;
             while (k > base && stack[k - 1].near < x.near) stack[k] = stack[k - 1], --k;
             stack[k] = x;
