@@ -3,6 +3,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/bvh/build.h"
 #include "core/bvh/wide.h"
@@ -858,14 +859,74 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
     return result;
 }
 
+namespace {
+
+/// A stream's rays regrouped by the octant of their direction, so that packets that would mix
+/// octants (and fall back to single rays) are coherent: each octant's rays in their own order,
+/// each group padded to whole packets with rays that trace nothing (NaN origin).
+struct OctantBins {
+    RayStream rays;
+    std::vector<std::uint32_t> source; ///< per binned ray, its index in the stream; ~0u: padding
+
+    /// False (and nothing binned) when the stream's rays all share one octant.
+    bool bin(const RayStream& in) {
+        const std::size_t n = in.size();
+        std::size_t counts[8] = {};
+        thread_local std::vector<std::uint8_t> octant;
+        octant.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const int o = int(std::signbit(in.dx[i])) | int(std::signbit(in.dy[i])) << 1 |
+                          int(std::signbit(in.dz[i])) << 2;
+            octant[i] = std::uint8_t(o);
+            ++counts[o];
+        }
+        int used = 0;
+        for (std::size_t c : counts) used += c > 0;
+        if (used <= 1) return false;
+        std::size_t start[8];
+        std::size_t total = 0;
+        for (int o = 0; o < 8; ++o) {
+            start[o] = total;
+            total += (counts[o] + W - 1) / W * W;
+        }
+        source.assign(total, ~0u);
+        for (std::size_t i = 0; i < n; ++i) source[start[octant[i]]++] = std::uint32_t(i);
+        rays.clear();
+        rays.reserve(total);
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        for (const std::uint32_t i : source)
+            rays.push(i == ~0u ? Ray{{nan, nan, nan}, {1, 1, 1}, 0.0f, 0.0f} : in.ray(i));
+        return true;
+    }
+};
+
+} // namespace
+
 void Geometry::intersect(const RayStream& rays, HitStream& hits) const {
     hits.resize(rays.padded_size());
-    intersect(rays, 0, rays.size(), hits);
+    thread_local OctantBins bins;
+    thread_local HitStream binned;
+    if (!bins.bin(rays)) return intersect(rays, 0, rays.size(), hits);
+    binned.resize(bins.rays.padded_size());
+    intersect(bins.rays, 0, bins.rays.size(), binned);
+    for (std::size_t j = 0; j < bins.source.size(); ++j) {
+        const std::uint32_t i = bins.source[j];
+        if (i == ~0u) continue;
+        hits.t[i] = binned.t[j], hits.u[i] = binned.u[j], hits.v[i] = binned.v[j];
+        hits.ngx[i] = binned.ngx[j], hits.ngy[i] = binned.ngy[j], hits.ngz[i] = binned.ngz[j];
+        hits.prim[i] = binned.prim[j], hits.kind[i] = binned.kind[j];
+    }
 }
 
 void Geometry::occluded(const RayStream& rays, std::vector<std::uint8_t>& out) const {
     out.assign(rays.padded_size(), 0);
-    occluded(rays, 0, rays.size(), out);
+    thread_local OctantBins bins;
+    thread_local std::vector<std::uint8_t> binned;
+    if (!bins.bin(rays)) return occluded(rays, 0, rays.size(), out);
+    binned.assign(bins.rays.padded_size(), 0);
+    occluded(bins.rays, 0, bins.rays.size(), binned);
+    for (std::size_t j = 0; j < bins.source.size(); ++j)
+        if (bins.source[j] != ~0u) out[bins.source[j]] = binned[j];
 }
 
 void Geometry::intersect(const RayStream& rays, std::size_t first, std::size_t last,

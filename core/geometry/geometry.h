@@ -58,7 +58,9 @@ public:
                       bvh::TraversalStats* stats = nullptr) const;
 
     /// Whole streams, packet by packet (rays that are padding stay misses); the results are
-    /// sized to rays.padded_size().
+    /// sized to rays.padded_size(). A stream whose rays point into several octants is traced
+    /// regrouped by octant (each group padded to whole packets), so that packets straddling a
+    /// sign change of a direction component stay coherent instead of going one ray at a time.
     void intersect(const RayStream& rays, HitStream& hits) const;
     void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded) const;
     /// Rays [first, last) of a stream, for threads that split it: first must be a multiple of
