@@ -2,13 +2,13 @@
 // 1-16 samples per pixel, default thresholds, one thread, so the log is the same every run) with
 // a RayLog, which keeps every stream the renderer traced: camera rays (closest hit), shadow rays
 // to point and area lights (any hit) and mirror and refraction rays (closest hit), up to 2^20
-// rays of each kind. The streams are replayed through pips' single-ray (pips1) and packet
-// (pipsK, W lanes, exactly as the renderer calls them) kernels and through Embree's
-// rtcIntersect1/16 and rtcOccluded1/16 on the same primitives: triangles as Embree triangles,
-// every other primitive (the card corners and the dice are CSG trees) as an Embree user
-// geometry that runs pips' own code for it (bench/embree_baseline.h), so both sides share the
-// shape code and differ in BVH traversal and triangle tests. 1 and 2 threads, each taking an
-// equal share of the replay's 16-ray packets.
+// rays of each kind. The streams are replayed through pips' single-ray kernels (pips1), its
+// whole-stream packet entry points (pipsK, stream by stream, exactly as the renderer calls
+// them), and Embree's rtcIntersect1/16 and rtcOccluded1/16 on the same primitives and the same
+// 16-ray packets: triangles as Embree triangles, every other primitive (the card corners and the
+// dice are CSG trees) as an Embree user geometry that runs pips' own code for it
+// (bench/embree_baseline.h), so both sides share the shape code and differ in BVH traversal and
+// triangle tests. 1 and 2 threads, each taking whole streams, about an equal share of the rays.
 //
 // scene/<scene>/build/{pips,embree} times the acceleration structures' builds, every core.
 //
@@ -68,17 +68,20 @@ bool is_embree(Kernel k) {
 constexpr std::size_t kLogLimit = std::size_t(1) << 20;
 constexpr int kWidth = 320, kHeight = 240, kSppMax = 16;
 
-/// The streams of one kind back to back, each starting at a multiple of 16 (so every packet
-/// holds the lanes the renderer's packet held); the gaps are padding rays with live = 0.
+/// The streams of one kind as recorded, and back to back in one stream, each starting at a
+/// multiple of 16 (so every 16-ray packet holds the lanes a packet of the renderer's stream
+/// held); the gaps are padding rays with live = 0.
 struct Replay {
+    std::vector<RayStream> streams;
+    std::vector<std::size_t> offset; ///< where each stream starts in rays
     RayStream rays;
     std::vector<std::uint8_t> live;
     std::size_t count = 0; ///< live rays
-    std::size_t streams = 0;
 };
 
 Replay concatenate(const std::vector<RayStream>& streams) {
     Replay r;
+    r.streams = streams;
     std::size_t total = 0;
     for (const RayStream& s : streams) total += (s.size() + 15) / 16 * 16;
     r.rays.reserve(total);
@@ -86,11 +89,11 @@ Replay concatenate(const std::vector<RayStream>& streams) {
     const Ray padding{{0, 0, 0}, {0, 0, 1}, 1.0f, 0.0f};
     for (const RayStream& s : streams) {
         while (r.rays.size() % 16 != 0) r.rays.push(padding), r.live.push_back(0);
+        r.offset.push_back(r.rays.size());
         for (std::size_t i = 0; i < s.size(); ++i) r.rays.push(s.ray(i)), r.live.push_back(1);
         r.count += s.size();
     }
     r.live.resize(r.rays.padded_size(), 0);
-    r.streams = streams.size();
     return r;
 }
 
@@ -144,15 +147,25 @@ const SceneData& scene_data(const std::string& name) {
     return *it->second;
 }
 
-/// Runs the kernel over replay packets [first, last) (multiples of 16) into out; pips' kernels
-/// count into stats when it is not null.
-void trace(const SceneData& s, Rays set, Kernel kernel, std::size_t first, std::size_t last,
-           Results& out, bvh::TraversalStats* stats = nullptr) {
+/// Per thread: the results of one stream, before they are copied into place.
+struct StreamResults {
+    HitStream hits;
+    std::vector<std::uint8_t> occluded;
+};
+
+/// Runs the kernel over replay streams [s0, s1) into out: pips1 and the Embree kernels over the
+/// concatenated rays, pipsK through Geometry's whole-stream entry points, stream by stream, as
+/// the renderer calls them (so a stream of mixed octants is regrouped as it is there). pips'
+/// kernels count into stats when it is not null.
+void trace(const SceneData& s, Rays set, Kernel kernel, std::size_t s0, std::size_t s1,
+           Results& out, StreamResults& scratch, bvh::TraversalStats* stats = nullptr) {
     const Replay& r = s.replay[int(set)];
     const RayStream& rays = r.rays;
     const std::uint8_t* live = r.live.data();
     const bool any = any_hit(set);
-    last = std::min(last, rays.padded_size());
+    if (s0 >= s1) return;
+    const std::size_t first = r.offset[s0];
+    const std::size_t last = s1 < r.offset.size() ? r.offset[s1] : rays.padded_size();
     switch (kernel) {
     case Kernel::pips1:
         for (std::size_t i = first; i < std::min(last, rays.size()); ++i) {
@@ -164,18 +177,25 @@ void trace(const SceneData& s, Rays set, Kernel kernel, std::size_t first, std::
         }
         return;
     case Kernel::pipsK:
-        for (std::size_t p = first; p < last; p += W) {
-            std::uint32_t bits = 0;
-            for (int l = 0; l < W; ++l) bits |= std::uint32_t(live[p + std::size_t(l)]) << l;
-            if (!bits) continue;
-            const vbool<W> active = lane_mask<W>(bits);
+        for (std::size_t k = s0; k < s1; ++k) {
+            const RayStream& stream = r.streams[k];
+            const std::size_t o = r.offset[k], n = stream.size();
             if (any) {
-                const std::uint32_t hit =
-                    movemask(s.world.geometry.occluded<W>(rays.packet<W>(p), active, stats));
-                for (int l = 0; l < W; ++l) out.occluded[p + std::size_t(l)] = (hit >> l) & 1u;
+                s.world.geometry.occluded(stream, scratch.occluded, stats);
+                std::copy_n(scratch.occluded.begin(), n, out.occluded.begin() + std::ptrdiff_t(o));
             } else {
-                out.hits.store<W>(p,
-                                  s.world.geometry.intersect<W>(rays.packet<W>(p), active, stats));
+                HitStream& h = scratch.hits;
+                s.world.geometry.intersect(stream, h, stats);
+                HitStream& d = out.hits;
+                const auto at = std::ptrdiff_t(o);
+                std::copy_n(h.t.begin(), n, d.t.begin() + at);
+                std::copy_n(h.u.begin(), n, d.u.begin() + at);
+                std::copy_n(h.v.begin(), n, d.v.begin() + at);
+                std::copy_n(h.ngx.begin(), n, d.ngx.begin() + at);
+                std::copy_n(h.ngy.begin(), n, d.ngy.begin() + at);
+                std::copy_n(h.ngz.begin(), n, d.ngz.begin() + at);
+                std::copy_n(h.prim.begin(), n, d.prim.begin() + at);
+                std::copy_n(h.kind.begin(), n, d.kind.begin() + at);
             }
         }
         return;
@@ -210,8 +230,9 @@ const Verdict& verdict(const std::string& name, Rays set, Kernel kernel) {
     if (auto it = verdicts.find(key); it != verdicts.end()) return it->second;
     const Replay& r = s.replay[int(set)];
     Results got(r.rays.padded_size());
+    StreamResults scratch;
     bvh::TraversalStats stats;
-    trace(s, set, kernel, 0, r.rays.padded_size(), got, is_embree(kernel) ? nullptr : &stats);
+    trace(s, set, kernel, 0, r.streams.size(), got, scratch, is_embree(kernel) ? nullptr : &stats);
     Verdict& v = verdicts[key] = compare(got, *s.reference[int(set)], r.rays.size(), any_hit(set),
                                          !is_embree(kernel), r.live.data());
     v.stats = stats;
@@ -235,24 +256,28 @@ void trace_benchmark(benchmark::State& state, const std::string& name, Rays set,
         return;
     }
     const Replay& r = s->replay[int(set)];
-    const std::size_t packets = r.rays.padded_size() / 16;
+    // Whole streams per thread, about an equal share of the rays each.
     const auto share_begin = [&](int t) {
-        return 16 * (packets * std::size_t(t) / std::size_t(state.threads()));
+        const std::size_t target = r.count * std::size_t(t) / std::size_t(state.threads());
+        std::size_t k = 0, seen = 0;
+        while (k < r.streams.size() && seen < target) seen += r.streams[k++].size();
+        return k;
     };
-    const std::size_t first = share_begin(state.thread_index());
-    const std::size_t last = share_begin(state.thread_index() + 1);
+    const std::size_t s0 = share_begin(state.thread_index());
+    const std::size_t s1 = share_begin(state.thread_index() + 1);
     std::size_t share = 0;
-    for (std::size_t i = first; i < last; ++i) share += r.live[i];
+    for (std::size_t k = s0; k < s1; ++k) share += r.streams[k].size();
     Results out(r.rays.padded_size());
+    StreamResults scratch;
     for (auto _ : state) {
-        trace(*s, set, kernel, first, last, out);
+        trace(*s, set, kernel, s0, s1, out, scratch);
         benchmark::ClobberMemory();
     }
     state.counters["rays_per_second"] =
         benchmark::Counter(double(share) * double(state.iterations()), benchmark::Counter::kIsRate);
     if (state.thread_index() == 0) {
         state.counters["rays"] = double(r.count);
-        state.counters["streams"] = double(r.streams);
+        state.counters["streams"] = double(r.streams.size());
         state.counters["hits"] = v->hits;
         state.counters["hit_mismatches"] = v->hit_mismatches;
         state.counters["prim_mismatches"] = v->prim_mismatches;

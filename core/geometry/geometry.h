@@ -61,15 +61,17 @@ public:
     /// sized to rays.padded_size(). A stream whose rays point into several octants is traced
     /// regrouped by octant (each group padded to whole packets), so that packets straddling a
     /// sign change of a direction component stay coherent instead of going one ray at a time.
-    void intersect(const RayStream& rays, HitStream& hits) const;
-    void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded) const;
+    void intersect(const RayStream& rays, HitStream& hits,
+                   bvh::TraversalStats* stats = nullptr) const;
+    void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded,
+                  bvh::TraversalStats* stats = nullptr) const;
     /// Rays [first, last) of a stream, for threads that split it: first must be a multiple of
     /// W, and the results already sized to rays.padded_size(); packets straddling `last` write
     /// all their lanes.
-    void intersect(const RayStream& rays, std::size_t first, std::size_t last,
-                   HitStream& hits) const;
+    void intersect(const RayStream& rays, std::size_t first, std::size_t last, HitStream& hits,
+                   bvh::TraversalStats* stats = nullptr) const;
     void occluded(const RayStream& rays, std::size_t first, std::size_t last,
-                  std::vector<std::uint8_t>& occluded) const;
+                  std::vector<std::uint8_t>& occluded, bvh::TraversalStats* stats = nullptr) const;
 
     AABB bounds() const;
     std::size_t triangle_count() const;
