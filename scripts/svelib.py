@@ -156,11 +156,13 @@ def _git(tree, *args):
 
 
 def commit_of(tree):
-    """`git rev-parse --short HEAD` of tree, plus " dirty" when it has changes."""
+    """`git rev-parse --short HEAD` of tree, plus " dirty" when its code has changes (changes to
+    docs/ alone, such as the pages the reports write, do not count)."""
     commit = _git(tree, "rev-parse", "--short", "HEAD")
     if commit is None:
         return "unknown"
-    return commit + (" dirty" if _git(tree, "status", "--porcelain", "--untracked-files=no")
+    return commit + (" dirty" if _git(tree, "status", "--porcelain", "--untracked-files=no",
+                                                "--", ".", ":!docs")
                      else "")
 
 
