@@ -11,27 +11,11 @@
 
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
+#include "bench/trace_check.h"
 
 namespace pips::bench {
 
 namespace {
-
-AABB input_bounds(const GeometryInput& input) {
-    AABB b;
-    for (const TriangleInput& t : input.triangles) b.extend(t.v0).extend(t.v1).extend(t.v2);
-    return b;
-}
-
-/// Whether built holds the input's bounds and is no larger than them by more than 1e-5 of their
-/// extent on any side (builders may round outward).
-bool bounds_match(const AABB& built, const AABB& input) {
-    const float slack = 1e-5f * max_component(input.diagonal());
-    for (int a = 0; a < 3; ++a)
-        if (built.lo[a] > input.lo[a] || built.hi[a] < input.hi[a] ||
-            built.lo[a] < input.lo[a] - slack || built.hi[a] > input.hi[a] + slack)
-            return false;
-    return true;
-}
 
 void build_pips(benchmark::State& state, std::string_view scene) {
     const CardPile& pile = cached_card_pile(scene);
@@ -39,7 +23,7 @@ void build_pips(benchmark::State& state, std::string_view scene) {
     {
         const Geometry check = Geometry::build(pile.input, {}, &report);
         if (check.triangle_count() != pile.input.triangles.size() ||
-            !bounds_match(check.bounds(), input_bounds(pile.input)) || report.leaves == 0) {
+            !bounds_match(check.bounds(), triangle_bounds(pile.input)) || report.leaves == 0) {
             state.SkipWithError("Geometry::build lost triangles or bounds");
             return;
         }
@@ -64,7 +48,7 @@ void build_embree(benchmark::State& state, std::string_view scene) {
     const CardPile& pile = cached_card_pile(scene);
     try {
         const EmbreeScene check(pile.input.triangles);
-        if (!bounds_match(check.bounds(), input_bounds(pile.input))) {
+        if (!bounds_match(check.bounds(), triangle_bounds(pile.input))) {
             state.SkipWithError("Embree's scene bounds differ from the input's");
             return;
         }

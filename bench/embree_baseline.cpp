@@ -204,27 +204,18 @@ void EmbreeScene::add_triangles(const std::vector<TriangleInput>& triangles) {
 }
 
 void EmbreeScene::add_shapes(const GeometryInput& input) {
-    auto one = [&](const GeometryInput& g) { shapes_.push_back(Geometry::build(g)); };
-    for (std::size_t i = 0; i < input.spheres.size(); ++i) {
-        GeometryInput g;
-        g.spheres.push_back(input.spheres[i]);
-        one(g);
-    }
-    for (std::size_t i = 0; i < input.cylinders.size(); ++i) {
-        GeometryInput g;
-        g.cylinders.push_back(input.cylinders[i]);
-        one(g);
-    }
-    for (std::size_t i = 0; i < input.boxes.size(); ++i) {
-        GeometryInput g;
-        g.boxes.push_back(input.boxes[i]);
-        one(g);
-    }
-    for (std::size_t i = 0; i < input.csg.size(); ++i) {
-        GeometryInput g;
-        g.csg.push_back(input.csg[i]);
-        one(g);
-    }
+    // Each primitive alone in a Geometry of its own kind's list.
+    auto each = [&](const auto& list, auto GeometryInput::*member) {
+        for (const auto& prim : list) {
+            GeometryInput g;
+            (g.*member).push_back(prim);
+            shapes_.push_back(Geometry::build(g));
+        }
+    };
+    each(input.spheres, &GeometryInput::spheres);
+    each(input.cylinders, &GeometryInput::cylinders);
+    each(input.boxes, &GeometryInput::boxes);
+    each(input.csg, &GeometryInput::csg);
     if (shapes_.empty()) return;
     const RTCGeometry geometry = rtcNewGeometry(embree_device(), RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(geometry, unsigned(shapes_.size()));

@@ -32,13 +32,12 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/ray_sets.h"
+#include "bench/trace_check.h"
 #include "core/render/render.h"
 #include "scene/builtin.h"
 
@@ -62,41 +61,13 @@ std::size_t triangles_of(Cells c) {
 }
 
 enum class RaySet { primary, shadow, incoherent };
-enum class Kernel { pips1, pipsK, embree1, embree16 };
 
 const char* name_of(RaySet set) {
     return set == RaySet::primary ? "primary" : set == RaySet::shadow ? "shadow" : "incoherent";
 }
-const char* name_of(Kernel k) {
-    switch (k) {
-    case Kernel::pips1:
-        return "pips1";
-    case Kernel::pipsK:
-        return "pipsK";
-    case Kernel::embree1:
-        return "embree1";
-    case Kernel::embree16:
-        return "embree16";
-    }
-    return "";
-}
-bool is_embree(Kernel k) {
-    return k == Kernel::embree1 || k == Kernel::embree16;
-}
 bool any_hit(RaySet set) {
     return set == RaySet::shadow;
 }
-
-struct Results {
-    HitStream hits;
-    std::vector<std::uint8_t> occluded;
-    explicit Results(std::size_t padded) : occluded(padded, 0) { hits.resize(padded); }
-};
-
-struct Verdict {
-    std::string error;
-    double hits = 0, reference_hits = 0, hit_mismatches = 0, prim_mismatches = 0;
-};
 
 double ms_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -121,20 +92,6 @@ struct SweepScene {
 
     explicit SweepScene(Cells c) : cells(c), pile(card_pile(c.x, c.y)) {}
 };
-
-std::unique_ptr<Results> reference_results(const Geometry& geometry, const RayStream& rays,
-                                           bool any) {
-    auto out = std::make_unique<Results>(rays.padded_size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 4096), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (any)
-                out->occluded[i] = geometry.occluded1(rays.ray(i));
-            else
-                out->hits.store(i, geometry.intersect1(rays.ray(i)));
-        }
-    });
-    return out;
-}
 
 void prepare_trace(SweepScene& s) {
     if (s.traced) return;
@@ -230,41 +187,6 @@ void trace(const SweepScene& s, RaySet set, Kernel kernel, Results& out) {
     }
 }
 
-bool hit_at(const Results& r, std::size_t i, bool any) {
-    return any ? r.occluded[i] != 0 : r.hits.prim[i] >= 0;
-}
-
-/// The same test as trace_bench's: exact hit count and at most 0.01% of rays differing for pips,
-/// hit count within 0.01% for Embree, sum of hit distances within 1e-4 for both.
-Verdict compare(const Results& got, const Results& ref, std::size_t count, bool any,
-                bool watertight) {
-    constexpr double kTolerance = 1e-4;
-    Verdict v;
-    double sum_t = 0, ref_sum_t = 0;
-    for (std::size_t i = 0; i < count; ++i) {
-        const bool g = hit_at(got, i, any), r = hit_at(ref, i, any);
-        v.hits += g, v.reference_hits += r, v.hit_mismatches += g != r;
-        if (any || !g || !r) continue;
-        sum_t += got.hits.t[i], ref_sum_t += ref.hits.t[i];
-        v.prim_mismatches += got.hits.prim[i] != ref.hits.prim[i];
-    }
-    auto fail = [&](const std::string& what) {
-        v.error = what + " (hits " + std::to_string(std::int64_t(v.hits)) + ", reference " +
-                  std::to_string(std::int64_t(v.reference_hits)) + ")";
-    };
-    if (watertight) {
-        if (v.hits != v.reference_hits)
-            fail("hit count differs from the scalar reference");
-        else if (v.hit_mismatches + v.prim_mismatches > kTolerance * double(count))
-            fail("more than 0.01% of the rays differ from the scalar reference");
-    } else if (std::abs(v.hits - v.reference_hits) > kTolerance * v.reference_hits) {
-        fail("hit count differs from the scalar reference by more than 0.01%");
-    }
-    if (v.error.empty() && std::abs(sum_t - ref_sum_t) > kTolerance * std::abs(ref_sum_t))
-        fail("sum of hit distances differs from the scalar reference by more than 1e-4");
-    return v;
-}
-
 const Verdict& verdict(SweepScene& s, RaySet set, Kernel kernel) {
     const std::string key = std::string(name_of(set)) + "/" + name_of(kernel);
     for (const auto& [k, v] : s.verdicts)
@@ -275,21 +197,6 @@ const Verdict& verdict(SweepScene& s, RaySet set, Kernel kernel) {
     s.verdicts.emplace_back(
         key, compare(got, *s.reference[int(set)], rays.size(), any_hit(set), !is_embree(kernel)));
     return s.verdicts.back().second;
-}
-
-AABB input_bounds(const GeometryInput& input) {
-    AABB b;
-    for (const TriangleInput& t : input.triangles) b.extend(t.v0).extend(t.v1).extend(t.v2);
-    return b;
-}
-
-bool bounds_match(const AABB& built, const AABB& input) {
-    const float slack = 1e-5f * max_component(input.diagonal());
-    for (int a = 0; a < 3; ++a)
-        if (built.lo[a] > input.lo[a] || built.hi[a] < input.hi[a] ||
-            built.lo[a] < input.lo[a] - slack || built.hi[a] > input.hi[a] + slack)
-            return false;
-    return true;
 }
 
 void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
@@ -307,7 +214,7 @@ void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
         {
             const Geometry check = Geometry::build(input, {}, &report);
             if (check.triangle_count() != input.triangles.size() ||
-                !bounds_match(check.bounds(), input_bounds(input)) || report.leaves == 0) {
+                !bounds_match(check.bounds(), triangle_bounds(input)) || report.leaves == 0) {
                 state.SkipWithError("Geometry::build lost triangles or bounds");
                 return;
             }
@@ -327,7 +234,7 @@ void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
 #if defined(PIPS_HAVE_EMBREE)
         try {
             const EmbreeScene check(input.triangles);
-            if (!bounds_match(check.bounds(), input_bounds(input))) {
+            if (!bounds_match(check.bounds(), triangle_bounds(input))) {
                 state.SkipWithError("Embree's scene bounds differ from the input's");
                 return;
             }

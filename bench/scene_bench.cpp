@@ -47,24 +47,6 @@ bool any_hit(Rays r) {
     return r == Rays::shadow;
 }
 
-enum class Kernel { pips1, pipsK, embree1, embree16 };
-const char* name_of(Kernel k) {
-    switch (k) {
-    case Kernel::pips1:
-        return "pips1";
-    case Kernel::pipsK:
-        return "pipsK";
-    case Kernel::embree1:
-        return "embree1";
-    case Kernel::embree16:
-        return "embree16";
-    }
-    return "";
-}
-bool is_embree(Kernel k) {
-    return k == Kernel::embree1 || k == Kernel::embree16;
-}
-
 constexpr std::size_t kLogLimit = std::size_t(1) << 20;
 constexpr int kWidth = 320, kHeight = 240, kSppMax = 16;
 
@@ -295,10 +277,6 @@ void trace_benchmark(benchmark::State& state, const std::string& name, Rays set,
     }
 }
 
-AABB input_bounds(const Geometry& g) {
-    return g.bounds();
-}
-
 void build_pips(benchmark::State& state, const std::string& name) {
     const SceneData* s = nullptr;
     try {
@@ -341,7 +319,7 @@ void build_embree(benchmark::State& state, const std::string& name) {
     try {
         s = &scene_data(name);
         const EmbreeScene check(s->input);
-        const AABB a = check.bounds(), b = input_bounds(s->world.geometry);
+        const AABB a = check.bounds(), b = s->world.geometry.bounds();
         const float slack = 1e-4f * max_component(b.diagonal());
         for (int k = 0; k < 3; ++k)
             if (std::abs(a.lo[k] - b.lo[k]) > slack || std::abs(a.hi[k] - b.hi[k]) > slack) {

@@ -32,8 +32,6 @@ namespace {
 enum class RaySet { primary, shadow, incoherent };
 constexpr RaySet kRaySets[] = {RaySet::primary, RaySet::shadow, RaySet::incoherent};
 
-enum class Kernel { pips1, pipsK, embree1, embree16 };
-
 const char* name_of(RaySet set) {
     switch (set) {
     case RaySet::primary:
@@ -44,22 +42,6 @@ const char* name_of(RaySet set) {
         return "incoherent";
     }
     return "";
-}
-const char* name_of(Kernel kernel) {
-    switch (kernel) {
-    case Kernel::pips1:
-        return "pips1";
-    case Kernel::pipsK:
-        return "pipsK";
-    case Kernel::embree1:
-        return "embree1";
-    case Kernel::embree16:
-        return "embree16";
-    }
-    return "";
-}
-bool is_embree(Kernel kernel) {
-    return kernel == Kernel::embree1 || kernel == Kernel::embree16;
 }
 /// Shadow rays ask whether anything is in the way; the others want the closest hit.
 bool any_hit(RaySet set) {

@@ -7,6 +7,35 @@
 
 namespace pips::bench {
 
+const char* name_of(Kernel kernel) {
+    switch (kernel) {
+    case Kernel::pips1:
+        return "pips1";
+    case Kernel::pipsK:
+        return "pipsK";
+    case Kernel::embree1:
+        return "embree1";
+    case Kernel::embree16:
+        return "embree16";
+    }
+    return "";
+}
+
+AABB triangle_bounds(const GeometryInput& input) {
+    AABB b;
+    for (const TriangleInput& t : input.triangles) b.extend(t.v0).extend(t.v1).extend(t.v2);
+    return b;
+}
+
+bool bounds_match(const AABB& built, const AABB& input) {
+    const float slack = 1e-5f * max_component(input.diagonal());
+    for (int a = 0; a < 3; ++a)
+        if (built.lo[a] > input.lo[a] || built.hi[a] < input.hi[a] ||
+            built.lo[a] < input.lo[a] - slack || built.hi[a] > input.hi[a] + slack)
+            return false;
+    return true;
+}
+
 std::unique_ptr<Results> reference_results(const Geometry& geometry, const RayStream& rays,
                                            bool any, const std::uint8_t* live) {
     auto out = std::make_unique<Results>(rays.padded_size());

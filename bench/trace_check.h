@@ -10,8 +10,17 @@
 
 #include "core/bvh/stats.h"
 #include "core/geometry/geometry.h"
+#include "core/math/aabb.h"
 
 namespace pips::bench {
+
+/// The kernels every trace benchmark times: pips' single-ray and packet kernels, Embree's 1- and
+/// 16-ray ones.
+enum class Kernel { pips1, pipsK, embree1, embree16 };
+const char* name_of(Kernel kernel);
+inline bool is_embree(Kernel kernel) {
+    return kernel == Kernel::embree1 || kernel == Kernel::embree16;
+}
 
 /// What a kernel writes: closest hits, or one occlusion byte per ray.
 struct Results {
@@ -41,5 +50,11 @@ std::unique_ptr<Results> reference_results(const Geometry& geometry, const RaySt
 /// must match the sum of hit distances over rays both hit to a relative 1e-4.
 Verdict compare(const Results& got, const Results& ref, std::size_t count, bool any,
                 bool watertight, const std::uint8_t* live = nullptr);
+
+/// The bounds of the input's triangles.
+AABB triangle_bounds(const GeometryInput& input);
+/// Whether built holds the input's bounds and is no larger than them by more than 1e-5 of their
+/// extent on any side (builders may round outward).
+bool bounds_match(const AABB& built, const AABB& input);
 
 } // namespace pips::bench
