@@ -342,11 +342,6 @@ void build_embree(benchmark::State& state, const std::string& name) {
 #endif
 
 bool register_scene_benchmarks() {
-#if defined(PIPS_HAVE_EMBREE)
-    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK, Kernel::embree1, Kernel::embree16};
-#else
-    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK};
-#endif
     for (const std::string& name : scene::seed_scene_names()) {
         const std::string prefix = "scene/" + name + "/";
         benchmark::RegisterBenchmark((prefix + "build/pips").c_str(), build_pips, name)

@@ -238,9 +238,6 @@ bool register_trace_benchmarks() {
     benchmark::AddCustomContext("pips_packet_width", std::to_string(W));
 #if defined(PIPS_HAVE_EMBREE)
     benchmark::AddCustomContext("embree", embree_summary());
-    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK, Kernel::embree1, Kernel::embree16};
-#else
-    constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK};
 #endif
     for (const CardPileScene& scene : kCardPileScenes)
         for (RaySet set : kRaySets)

@@ -21,6 +21,13 @@ const char* name_of(Kernel kernel);
 inline bool is_embree(Kernel kernel) {
     return kernel == Kernel::embree1 || kernel == Kernel::embree16;
 }
+/// The kernels this build can time: Embree's only where CMake found it (PIPS_HAVE_EMBREE).
+#if defined(PIPS_HAVE_EMBREE)
+inline constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK, Kernel::embree1,
+                                      Kernel::embree16};
+#else
+inline constexpr Kernel kKernels[] = {Kernel::pips1, Kernel::pipsK};
+#endif
 
 /// What a kernel writes: closest hits, or one occlusion byte per ray.
 struct Results {
