@@ -59,6 +59,24 @@ void add_centre_aovs(const World& world, Image& image, bool want_depth, bool wan
     });
 }
 
+void shade_batch(const World& world, const RenderSettings& settings, const float* x, const float* y,
+                 std::size_t n, float cell, Vec3* out, WaveCounters& counters) {
+    // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
+    // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
+    // Texture filtering: a sample stands for its region, but for at most a pixel (a sample
+    // kept from a coarse level ends up as one of the pixel's samples).
+    const int w = settings.sampling.width, h = settings.sampling.height;
+    const float pixel_angle = 2.0f * std::tan(0.5f * world.camera.height_angle) / float(h);
+    RayStream camera;
+    camera.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
+    WaveSettings ws{settings.max_depth, settings.cutoff, settings.shadow_samples,
+                    settings.shadow_refine, settings.schlick};
+    ws.log = settings.ray_log;
+    if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
+    shade_waves(world, camera, ws, out, counters);
+}
+
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,
              const LevelImage& on_level, const SampleProgress& progress) {
     check_adaptive_settings(settings.sampling);
@@ -79,25 +97,12 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
             throw Error("unknown AOV '" + aov + "' (known: spp, depth, normal, albedo, cost)");
     }
     const auto start = std::chrono::steady_clock::now();
-    const int w = settings.sampling.width, h = settings.sampling.height;
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
-    // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
-    // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
-    // Texture filtering: a sample stands for its region, but for at most a pixel (a sample
-    // kept from a coarse level ends up as one of the pixel's samples).
-    const float pixel_angle = 2.0f * std::tan(0.5f * world.camera.height_angle) / float(h);
     const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, float cell,
                                    Vec3* out) {
-        RayStream camera;
-        camera.reserve(n);
-        for (std::size_t i = 0; i < n; ++i)
-            camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
         WaveCounters counters;
-        WaveSettings ws{settings.max_depth, settings.cutoff, settings.shadow_samples,
-                        settings.shadow_refine, settings.schlick};
-        ws.log = settings.ray_log;
-        if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
-        shade_waves(world, camera, ws, out, counters);
+        if (!(settings.offload && settings.offload(x, y, n, cell, out, counters)))
+            shade_batch(world, settings, x, y, n, cell, out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
         refraction += counters.refraction;

@@ -4,16 +4,24 @@
 // shadows, mirrors, refraction) whose shadow and secondary rays are traced as packet streams.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/image/image.h"
 #include "core/render/adaptive.h"
+#include "core/render/wavefront.h"
 #include "core/world.h"
 
 namespace pips {
 
 class RayLog;
+
+/// Shades a batch of samples somewhere else (another MPI rank: core/mpi/batch_farm.h): returns
+/// true when it has filled out[0 .. n) and added the batch's secondary rays to `counters`, false
+/// when the batch is to be shaded here. Called from render's tasks, as ShadeSamples is.
+using OffloadBatch = std::function<bool(const float* x, const float* y, std::size_t n, float cell,
+                                        Vec3* out, WaveCounters& counters)>;
 
 struct RenderSettings {
     AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
@@ -32,6 +40,8 @@ struct RenderSettings {
     std::vector<std::string> aovs;
     /// Records the streams the render traces (WaveSettings::log); null: none.
     RayLog* ray_log = nullptr;
+    /// Offered every batch first; empty: every batch is shaded here.
+    OffloadBatch offload;
 };
 
 inline constexpr int kSppBins = 6; ///< 1, 4, 16, 64, 256, 1024 samples per pixel
@@ -58,6 +68,12 @@ const std::vector<std::string>& render_aov_names();
 /// this order: "depth", "normal.X/Y/Z", "albedo.R/G/B", "cost" (see RenderSettings::aovs).
 void add_centre_aovs(const World& world, Image& image, bool depth, bool normal, bool albedo,
                      bool cost);
+
+/// Shades one batch of the adaptive sampler's samples as render does (camera rays from the
+/// positions, then shade_waves), so that a batch shaded by another process has the same colours,
+/// bit for bit. Image size, depth, cutoff, shadow and texture settings come from `settings`.
+void shade_batch(const World& world, const RenderSettings& settings, const float* x, const float* y,
+                 std::size_t n, float cell, Vec3* out, WaveCounters& counters);
 
 /// Renders the world; on_level sees the image after each refinement level (progressive
 /// preview). The image is the same, bit for bit, for any thread count. Throws pips::Error for
