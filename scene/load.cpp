@@ -83,6 +83,30 @@ std::string read_file_bytes(const std::filesystem::path& path) {
     return bytes;
 }
 
+namespace {
+
+/// The CSG part of loading: the trees of csg_text applied to d, or, without a .csg file, the
+/// check that no shape waits for one.
+Description with_csg(Description d, const std::filesystem::path& csg_path,
+                     const std::optional<std::string>& csg_text, const ReadLimits& limits) {
+    if (!csg_text) {
+        require_no_csg_operands(d, "'" + csg_path.string() + "'; --csg names another");
+        return d;
+    }
+    apply_csg(parse_csg(*csg_text, csg_path.string(), limits), d, limits);
+    return d;
+}
+
+} // namespace
+
+Description load_scene_text(const std::filesystem::path& iv_path, std::string_view iv_text,
+                            const std::filesystem::path& csg_path,
+                            const std::optional<std::string>& csg_text, const WarningSink& warn,
+                            const ReadLimits& limits) {
+    return with_csg(read_iv(iv_text, iv_path.string(), iv_path.parent_path(), limits, warn),
+                    csg_path, csg_text, limits);
+}
+
 Description load_scene(const std::filesystem::path& iv_path,
                        const std::optional<std::filesystem::path>& csg_path,
                        const WarningSink& warn, const ReadLimits& limits) {
@@ -90,17 +114,12 @@ Description load_scene(const std::filesystem::path& iv_path,
         const FileBytes text(iv_path);
         return read_iv(text.view(), iv_path.string(), iv_path.parent_path(), limits, warn);
     }();
-    std::filesystem::path csg =
+    const std::filesystem::path csg =
         csg_path ? *csg_path : std::filesystem::path(iv_path).replace_extension(".csg");
     std::error_code ec;
-    if (!csg_path && !std::filesystem::exists(csg, ec)) {
-        const std::string path = csg.string();
-        require_no_csg_operands(d, "'" + path + "'; --csg names another");
-        return d;
-    }
-    const std::string csg_text = read_file_bytes(csg);
-    apply_csg(parse_csg(csg_text, csg.string(), limits), d, limits);
-    return d;
+    std::optional<std::string> csg_text;
+    if (csg_path || std::filesystem::exists(csg, ec)) csg_text = read_file_bytes(csg);
+    return with_csg(std::move(d), csg, csg_text, limits);
 }
 
 } // namespace pips::scene

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "scene/description.h"
 #include "scene/read_limits.h"
@@ -17,6 +18,13 @@ namespace pips::scene {
 Description load_scene(const std::filesystem::path& iv_path,
                        const std::optional<std::filesystem::path>& csg_path = {},
                        const WarningSink& warn = {}, const ReadLimits& limits = {});
+
+/// load_scene from the files' bytes: iv_text is the scene file's, csg_text (when given) that of
+/// the .csg file at csg_path. Names, folders and errors as load_scene with those paths.
+Description load_scene_text(const std::filesystem::path& iv_path, std::string_view iv_text,
+                            const std::filesystem::path& csg_path,
+                            const std::optional<std::string>& csg_text,
+                            const WarningSink& warn = {}, const ReadLimits& limits = {});
 
 /// The whole file as bytes; throws pips::Error("cannot read 'PATH': REASON").
 std::string read_file_bytes(const std::filesystem::path& path);
