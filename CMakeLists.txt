@@ -46,6 +46,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # Embree is only the baseline of the kernel benchmarks; without it pips builds all the same.
 find_package(embree 3 QUIET)
+# MPI (Open MPI): pips render and pips animate across ranks (core/mpi/). On by default when an
+# MPI is installed; without it, or with -DPIPS_MPI=OFF, pips is the single-machine build.
+find_package(MPI COMPONENTS CXX QUIET)
+option(PIPS_MPI "Render across MPI ranks (needs an MPI, e.g. Debian's libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(PIPS_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "PIPS_MPI is ON but no MPI was found: install libopenmpi-dev or -DPIPS_MPI=OFF")
+endif()
+message(STATUS "pips: MPI rendering ${PIPS_MPI}")
 
 add_subdirectory(simd)
 add_subdirectory(core)

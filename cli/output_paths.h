@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/ranks.h"
+
 namespace pips::cli {
 
 /// Accepts paths ending in .png, .exr or .ppm (any case) whose directory exists.
@@ -19,7 +21,8 @@ inline CLI::Validator output_path_validator() {
             if (ext != ".png" && ext != ".exr" && ext != ".ppm")
                 return "output '" + path + "' must end in .png, .exr or .ppm";
             const auto dir = std::filesystem::path(path).parent_path();
-            if (!dir.empty() && !std::filesystem::is_directory(dir))
+            // Under mpirun only rank 0 writes: the others' file systems need not have the folder.
+            if (!dir.empty() && launcher_rank() == 0 && !std::filesystem::is_directory(dir))
                 return "output directory '" + dir.string() + "' does not exist";
             return {};
         },

@@ -11,13 +11,16 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include "cli/commands.h"
 #include "cli/output_paths.h"
+#include "cli/ranks.h"
 #include "core/error.h"
 #include "core/image/heat_map.h"
 #include "core/image/image_io.h"
@@ -26,6 +29,7 @@
 #include "scene/builtin.h"
 #include "scene/compile.h"
 #include "scene/load.h"
+#include "simd/width.h"
 
 namespace pips::cli {
 
@@ -55,6 +59,7 @@ struct RenderOptions {
     bool list = false;
     bool quiet = false;
     std::string missing_textures = "error";
+    bool broadcast_scene = false;
 };
 
 /// Progress on stderr while rendering, when it is a terminal: at most ten updates a second of
@@ -103,7 +108,7 @@ std::string json_number(double v) {
 }
 
 void write_stats_json(const std::string& path, const std::string& scene, const RenderOptions& o,
-                      const RenderReport& r, int threads) {
+                      const RenderReport& r, int threads, const std::vector<RankLine>& ranks) {
     const std::uint64_t total =
         r.camera_rays + r.shadow_rays + r.reflection_rays + r.refraction_rays;
     std::string j = "{\n";
@@ -123,7 +128,22 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
         j += (k ? ", \"" : "\"") + std::to_string(1u << (2 * k)) +
              "\": " + std::to_string(r.spp_histogram[k]);
     j += "}},\n";
-    j += "  \"levels\": " + std::to_string(r.levels) + "\n}\n";
+    j += "  \"levels\": " + std::to_string(r.levels);
+    if (!ranks.empty()) {
+        j += ",\n  \"ranks\": [";
+        for (std::size_t k = 0; k < ranks.size(); ++k) {
+            const RankLine& l = ranks[k];
+            j += std::string(k ? "," : "") + "\n    {\"rank\": " + std::to_string(l.rank) +
+                 ", \"host\": \"" + l.host + "\", \"threads\": " + std::to_string(l.threads) +
+                 ", \"batches\": " + std::to_string(l.batches) +
+                 ", \"samples\": " + std::to_string(l.samples) +
+                 ", \"rays\": " + std::to_string(l.rays) +
+                 ", \"busy_seconds\": " + json_number(l.busy_seconds) + ", \"rays_per_second\": " +
+                 json_number(r.seconds > 0 ? double(l.rays) / r.seconds : 0.0) + "}";
+        }
+        j += "\n  ]";
+    }
+    j += "\n}\n";
     write_atomically(path, [&](const std::string& temp) {
         std::ofstream out(temp, std::ios::binary);
         out << j;
@@ -131,7 +151,36 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
     });
 }
 
-int run_render(RenderOptions o) {
+/// What must be the same on every rank of an MPI render for the image to be rank 0's alone:
+/// the settings that shape it, the scene, and the packet width of the build.
+std::string settings_fingerprint(const RenderOptions& o, const std::string& scene) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%s %dx%d spp %d-%d contrast %.9g,%.9g,%.9g seed %llu depth %d cutoff %.9g "
+                  "shadow %d/%d fresnel %s filter %s missing %s, %d-wide",
+                  scene.c_str(), o.width, o.height, o.spp_min, o.spp_max, double(o.contrast[0]),
+                  double(o.contrast[1]), double(o.contrast[2]), (unsigned long long)o.seed, o.depth,
+                  double(o.cutoff), o.shadow_samples, o.shadow_refine, o.fresnel.c_str(),
+                  o.texture_filter.c_str(), o.missing_textures.c_str(), W);
+    return buf;
+}
+
+int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job);
+
+/// Under mpirun, rank 0's errors are printed here, before the job ends (fail_job): the other
+/// ranks are released only then.
+int run_render(const RenderOptions& o) {
+    if (o.list) return render_command(o, nullptr);
+    const std::shared_ptr<JobHandle> job = start_job();
+    if (!job || job_rank(*job) != 0) return render_command(o, job);
+    try {
+        return render_command(o, job);
+    } catch (const Error& e) {
+        return fail_job(*job, e.what());
+    }
+}
+
+int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     if (o.list) {
         for (const std::string& name : scene::builtin_names())
             std::cout << name << "  " << scene::builtin_summary(name) << "\n";
@@ -168,24 +217,54 @@ int run_render(RenderOptions o) {
                           name.find('.') != std::string::npos || std::filesystem::exists(name, ec));
     const std::string stem = is_file ? std::filesystem::path(name).stem().string() : name;
     std::vector<std::string> outputs = o.outputs;
+    // Under mpirun every rank runs this; rank 0 reads the reference, writes the files and
+    // prints, the others shade what it sends them (core/mpi/batch_farm.h).
+    const bool root = !job || job_rank(*job) == 0;
     if (outputs.empty()) {
-        std::filesystem::create_directories("out");
+        if (root) std::filesystem::create_directories("out");
         outputs = {"out/" + stem + ".png", "out/" + stem + ".exr"};
     }
-    const auto warn = [](const scene::Warning& w) {
-        std::cerr << scene::format_warning(w) << "\n";
+    const auto warn = [root](const scene::Warning& w) {
+        if (root) std::cerr << scene::format_warning(w) << "\n";
     };
     scene::CompileOptions compile;
     compile.missing_textures_warn = o.missing_textures == "warn";
-    const World world =
-        is_file ? scene::compile_scene(scene::load_scene(name, {}, warn), warn, nullptr, compile)
-                : scene::builtin_scene(name);
+    // Read the reference before the render, so a bad path costs no work.
+    Image reference;
+    std::optional<World> world;
+    std::string failed; // this rank's error, agreed on by all ranks before any work
+    try {
+        if (root && !o.reference.empty()) {
+            reference = read_image(o.reference, Encoding::srgb);
+            if (reference.width != o.width || reference.height != o.height)
+                throw Error("reference '" + o.reference + "' is " +
+                            std::to_string(reference.width) + "x" +
+                            std::to_string(reference.height) + ", the render " +
+                            std::to_string(o.width) + "x" + std::to_string(o.height));
+        }
+        if (!is_file)
+            world.emplace(scene::builtin_scene(name));
+        else if (job && o.broadcast_scene)
+            world.emplace(broadcast_scene(*job, name, warn, compile));
+        else
+            world.emplace(
+                scene::compile_scene(scene::load_scene(name, {}, warn), warn, nullptr, compile));
+    } catch (const Error& e) {
+        if (!job) throw;
+        failed = e.what();
+    }
+    if (job) {
+        if (failed.empty()) failed = check_same_settings(*job, settings_fingerprint(o, name));
+        const std::string error = job_agree(*job, failed);
+        if (!error.empty()) return root ? fail_job(*job, error) : 1;
+    }
 
     std::unique_ptr<tbb::global_control> limit;
     if (o.threads > 0)
         limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       std::size_t(o.threads));
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+    if (!root) return serve(*job, *world, settings, threads) ? 0 : 1;
 
     LevelImage preview;
     if (!o.preview.empty())
@@ -194,24 +273,19 @@ int run_render(RenderOptions o) {
             if (!o.quiet)
                 std::fprintf(stderr, "pips render: preview level %d of %d\n", level + 1, levels);
         };
-    // Read the reference before the render, so a bad path costs no work.
-    Image reference;
-    if (!o.reference.empty()) {
-        reference = read_image(o.reference, Encoding::srgb);
-        if (reference.width != o.width || reference.height != o.height)
-            throw Error("reference '" + o.reference + "' is " + std::to_string(reference.width) +
-                        "x" + std::to_string(reference.height) + ", the render " +
-                        std::to_string(o.width) + "x" + std::to_string(o.height));
-    }
     Progress meter(!o.quiet && isatty(STDERR_FILENO),
                    o.spp_min == o.spp_max
                        ? std::uint64_t(o.width) * std::uint64_t(o.height) * std::uint64_t(o.spp_min)
                        : 0);
     RenderReport report;
-    const Image image = render(world, settings, &report, preview,
-                               [&](int level, int levels, std::uint64_t samples) {
-                                   meter.update(level, levels, samples);
-                               });
+    const SampleProgress progress = [&](int level, int levels, std::uint64_t samples) {
+        meter.update(level, levels, samples);
+    };
+    std::vector<RankLine> ranks;
+    std::string farm_line;
+    const Image image = job ? render_on_ranks(*job, *world, settings, threads, &report, preview,
+                                              progress, ranks, farm_line)
+                            : render(*world, settings, &report, preview, progress);
     meter.finish();
     for (const std::string& path : outputs) {
         write_image(image, path);
@@ -231,7 +305,7 @@ int run_render(RenderOptions o) {
     if (!o.reference.empty())
         std::printf("reference %s: rmse %.9g, psnr %.4f dB\n", o.reference.c_str(),
                     rmse(image, reference), psnr(image, reference));
-    if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads);
+    if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads, ranks);
     if (!o.quiet) {
         std::string histogram;
         for (std::size_t k = 0; k < report.spp_histogram.size(); ++k)
@@ -250,6 +324,15 @@ int run_render(RenderOptions o) {
             (unsigned long long)report.camera_rays, (unsigned long long)report.shadow_rays,
             (unsigned long long)report.reflection_rays, (unsigned long long)report.refraction_rays,
             histogram.c_str());
+        for (const RankLine& l : ranks)
+            std::fprintf(stderr,
+                         "pips render: rank %d (%s, %d thread%s): %llu batches, %.2fM samples, "
+                         "%.2fM rays, %.2f Mrays/s, busy %.0f%%\n",
+                         l.rank, l.host.c_str(), l.threads, l.threads == 1 ? "" : "s",
+                         (unsigned long long)l.batches, double(l.samples) * 1e-6,
+                         double(l.rays) * 1e-6, double(l.rays) / report.seconds * 1e-6,
+                         100.0 * l.busy_seconds / (report.seconds * std::max(l.threads, 1)));
+        if (!farm_line.empty()) std::fprintf(stderr, "pips render: %s\n", farm_line.c_str());
     }
     return 0;
 }
@@ -348,6 +431,9 @@ Run add_render(CLI::App& app) {
                     "that map)")
         ->check(CLI::IsMember({"error", "warn"}))
         ->capture_default_str();
+    cmd->add_flag("--broadcast-scene", o->broadcast_scene,
+                  "Under mpirun: rank 0 reads the scene file and its .csg and textures and sends "
+                  "them to the other ranks (for clusters without a shared file system)");
     cmd->add_flag("--list", o->list, "List the built-in scenes and exit");
     cmd->add_flag("-q,--quiet", o->quiet, "No statistics line on stderr");
     return [o] { return run_render(*o); };

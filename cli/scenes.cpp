@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 
 #include "cli/commands.h"
+#include "cli/ranks.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
 #include "core/render/render.h"
@@ -172,26 +173,53 @@ Run add_animate(CLI::App& app) {
             throw CLI::ValidationError("animate", e.what());
         }
         const fs::path dir(o->dir);
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (!fs::is_directory(dir)) throw Error(o->dir + ": cannot create the output folder");
+        // Under mpirun: frames on demand (core/mpi/frame_farm.h); rank 0 writes them all.
+        const std::shared_ptr<JobHandle> job = start_job();
+        const bool root = !job || job_rank(*job) == 0;
+        if (root) {
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            if (!fs::is_directory(dir)) {
+                if (!job) throw Error(o->dir + ": cannot create the output folder");
+                return fail_job(*job, o->dir + ": cannot create the output folder");
+            }
+        }
         std::unique_ptr<tbb::global_control> limit;
         if (o->threads > 0)
             limit = std::make_unique<tbb::global_control>(
                 tbb::global_control::max_allowed_parallelism, std::size_t(o->threads));
         const fs::path textures = scene::texture_dir();
-        for (int f = 0; f < o->frames; ++f) {
+        const auto render_frame = [&](int f) {
             const World world = scene::compile_scene(scene::bendcard_frame(f, o->frames, textures));
-            RenderReport report;
-            const Image image = render(world, settings, &report);
+            RenderedFrame out;
+            out.number = f;
+            out.rank = job ? job_rank(*job) : 0;
+            out.image = render(world, settings, &out.report);
+            return out;
+        };
+        const auto write_frame = [&](RenderedFrame&& frame) {
             char name[64];
-            std::snprintf(name, sizeof name, "bendcard_%04d.png", f);
+            std::snprintf(name, sizeof name, "bendcard_%04d.png", frame.number);
             const std::string path = (dir / name).string();
-            write_image(image, path);
+            write_image(frame.image, path);
             std::cout << path << "\n";
-            if (!o->quiet)
-                std::fprintf(stderr, "pips animate: frame %d/%d, %.2f s, mean %.2f spp\n", f + 1,
-                             o->frames, report.seconds, report.mean_spp);
+            if (!o->quiet) {
+                std::fprintf(stderr, "pips animate: frame %d/%d, %.2f s, mean %.2f spp",
+                             frame.number + 1, o->frames, frame.report.seconds,
+                             frame.report.mean_spp);
+                if (job) std::fprintf(stderr, " (rank %d)", frame.rank);
+                std::fprintf(stderr, "\n");
+            }
+        };
+        if (job) {
+            if (!root) return serve_frames(*job, render_frame) ? 0 : 1;
+            try {
+                farm_frames(*job, o->frames, render_frame, write_frame);
+            } catch (const Error& e) {
+                return fail_job(*job, e.what());
+            }
+        } else {
+            for (int f = 0; f < o->frames; ++f) write_frame(render_frame(f));
         }
         const std::string ffmpeg = o->no_video ? std::string() : find_on_path("ffmpeg");
         if (!ffmpeg.empty()) {

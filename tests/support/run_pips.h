@@ -24,14 +24,14 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
     return d;
 }
 
-/// Runs pips in `dir` with the given arguments (a shell fragment), capturing stdout, stderr and
-/// the exit code. The capture files are per process: CTest runs test cases in parallel.
-inline PipsResult run_pips(const std::filesystem::path& dir, const std::string& args) {
+/// Runs a shell command in `dir`, capturing stdout, stderr and the exit code. The capture files
+/// are per process: CTest runs test cases in parallel.
+inline PipsResult run_command(const std::filesystem::path& dir, const std::string& command) {
     const std::string tag = std::to_string(::getpid());
     const std::string out = (dir / ("stdout." + tag)).string();
     const std::string err = (dir / ("stderr." + tag)).string();
-    const std::string cmd = "cd '" + dir.string() + "' && '" + PIPS_EXE + "' " + args + " >'" +
-                            out + "' 2>'" + err + "'";
+    const std::string cmd =
+        "cd '" + dir.string() + "' && " + command + " >'" + out + "' 2>'" + err + "'";
     const int status = std::system(cmd.c_str());
     auto slurp = [](const std::string& p) {
         std::ifstream f(p);
@@ -40,6 +40,11 @@ inline PipsResult run_pips(const std::filesystem::path& dir, const std::string& 
         return s.str();
     };
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+/// Runs pips in `dir` with the given arguments (a shell fragment).
+inline PipsResult run_pips(const std::filesystem::path& dir, const std::string& args) {
+    return run_command(dir, "'" + std::string(PIPS_EXE) + "' " + args);
 }
 
 /// Number of lines (newlines) in s.

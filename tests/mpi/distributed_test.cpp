@@ -1,0 +1,159 @@
+// core/mpi/: stills and animations across ranks give the single process's images, bit for bit.
+// Run under mpirun with 2 and 3 ranks (tests/CMakeLists.txt); with 1 rank they check the farms
+// with nobody to farm out to.
+
+#include <cstring>
+
+#include <tbb/task_arena.h>
+
+#include "core/error.h"
+#include "core/mpi/batch_farm.h"
+#include "core/mpi/frame_farm.h"
+#include "scene/builtin.h"
+#include "tests/mpi/mpi_test_job.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+
+namespace {
+
+bool same_bits(const Image& a, const Image& b) {
+    return a.width == b.width && a.height == b.height && a.rgb.size() == b.rgb.size() &&
+           std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
+}
+
+/// Renders across the job (rank 0) or serves it (the others); rank 0 gets the image and stats.
+Image render_across(const World& world, const RenderSettings& settings, int threads,
+                    mpi::FarmStats* stats, RenderReport* report) {
+    mpi::Job& job = test::mpi_job();
+    if (job.rank() != 0) {
+        REQUIRE(mpi::serve_batches(job, world, settings, threads));
+        return {};
+    }
+    RenderSettings shared = settings;
+    mpi::BatchFarm farm(job, world, shared, threads);
+    shared.offload = farm.offloader();
+    tbb::task_arena arena(threads);
+    Image image = arena.execute([&] { return render(world, shared, report); });
+    farm.stop();
+    *stats = farm.stats();
+    return image;
+}
+
+} // namespace
+
+TEST_CASE("a still across ranks is the single process's image, bit for bit", "[mpi]") {
+    mpi::Job& job = test::mpi_job();
+    // Adaptive sampling down to 64 spp with small tiles: many batches, and refinement decisions
+    // at every tile border read samples other ranks shaded.
+    const char* scene = GENERATE("houseofcards", "jack-die", "test");
+    const int threads = GENERATE(1, 2);
+    const World world = scene::builtin_scene(scene);
+    RenderSettings settings;
+    settings.sampling.width = 96, settings.sampling.height = 72;
+    settings.sampling.spp_min = 1, settings.sampling.spp_max = 64;
+    settings.sampling.tile = 4;
+    settings.sampling.seed = 7;
+    mpi::FarmStats stats;
+    RenderReport across_report;
+    const Image across = render_across(world, settings, threads, &stats, &across_report);
+    if (job.rank() != 0) return;
+    INFO(scene << ", " << job.size() << " ranks, " << threads << " threads on rank 0");
+    RenderReport alone_report;
+    const Image alone = render(world, settings, &alone_report);
+    CHECK(same_bits(across, alone));
+    CHECK(across_report.samples == alone_report.samples);
+    CHECK(across_report.shadow_rays == alone_report.shadow_rays);
+    CHECK(across_report.reflection_rays == alone_report.reflection_rays);
+    CHECK(across_report.refraction_rays == alone_report.refraction_rays);
+    // Every rank did some of it, and the ranks' shares add up to the whole.
+    REQUIRE(stats.ranks.size() == std::size_t(job.size()));
+    std::uint64_t samples = 0, shadow = 0;
+    for (const mpi::RankStats& r : stats.ranks) {
+        INFO("rank " << r.rank);
+        CHECK(r.batches > 0);
+        samples += r.samples, shadow += r.shadow;
+    }
+    CHECK(samples == alone_report.samples);
+    CHECK(shadow == alone_report.shadow_rays);
+}
+
+TEST_CASE("frames across ranks are the single process's frames", "[mpi]") {
+    mpi::Job& job = test::mpi_job();
+    const World worlds[3] = {scene::builtin_scene("test"), scene::builtin_scene("jack-die"),
+                             scene::builtin_scene("spread")};
+    RenderSettings settings;
+    settings.sampling.width = 64, settings.sampling.height = 48;
+    settings.sampling.spp_max = 16;
+    const mpi::RenderFrame frame = [&](int f) {
+        mpi::Frame out;
+        out.number = f;
+        out.rank = job.rank();
+        out.image = render(worlds[f], settings, &out.report);
+        return out;
+    };
+    if (job.rank() != 0) {
+        REQUIRE(mpi::serve_frames(job, frame));
+        return;
+    }
+    std::vector<mpi::Frame> got;
+    mpi::farm_frames(job, 3, frame, [&](mpi::Frame&& f) { got.push_back(std::move(f)); });
+    REQUIRE(got.size() == 3);
+    bool seen[3] = {false, false, false};
+    for (const mpi::Frame& f : got) {
+        REQUIRE(f.number >= 0);
+        REQUIRE(f.number < 3);
+        CHECK(!seen[f.number]);
+        seen[f.number] = true;
+        RenderReport report;
+        CHECK(same_bits(f.image, render(worlds[f.number], settings, &report)));
+        CHECK(f.report.samples == report.samples);
+        CHECK(f.report.shadow_rays == report.shadow_rays);
+        CHECK(f.report.spp_histogram == report.spp_histogram);
+    }
+}
+
+TEST_CASE("a rank's error ends the render with that rank's message on rank 0", "[mpi]") {
+    mpi::Job& job = test::mpi_job();
+    if (job.size() < 2) return;
+    RenderSettings settings;
+    settings.sampling.width = 32, settings.sampling.height = 24;
+    // The last rank renders a frame that throws; rank 0 must get its message, not hang.
+    const mpi::RenderFrame frame = [&](int f) -> mpi::Frame {
+        if (job.rank() == job.size() - 1) throw Error("cannot render frame " + std::to_string(f));
+        mpi::Frame out;
+        out.number = f;
+        out.image = render(scene::builtin_scene("test"), settings, &out.report);
+        return out;
+    };
+    if (job.rank() != 0) {
+        CHECK(mpi::serve_frames(job, frame) == (job.rank() != job.size() - 1));
+        CHECK(job.agree("") == "");
+        return;
+    }
+    // Enough frames that the failing rank surely asks for one.
+    CHECK_THROWS_WITH(mpi::farm_frames(job, 200, frame, [](mpi::Frame&&) {}),
+                      Catch::Contains("rank " + std::to_string(job.size() - 1)) &&
+                          Catch::Contains("cannot render frame"));
+    // And the job goes on: the next collective step works.
+    CHECK(job.agree("").empty());
+}
+
+TEST_CASE("agree names the first failing rank", "[mpi]") {
+    mpi::Job& job = test::mpi_job();
+    const std::string mine = job.rank() >= 1 ? "broken on " + std::to_string(job.rank()) : "";
+    const std::string agreed = job.agree(mine);
+    if (job.size() == 1) {
+        CHECK(agreed.empty());
+    } else if (job.rank() == 0) {
+        CHECK(agreed.find("rank 1 (") == 0);
+        CHECK(agreed.find("broken on 1") != std::string::npos);
+    } else {
+        CHECK(agreed == "rank 1 failed");
+    }
+    std::string bytes = job.rank() == 0 ? std::string(3000000, 'x') + "end" : "";
+    job.broadcast(bytes);
+    CHECK(bytes.size() == 3000003);
+    CHECK(bytes.substr(bytes.size() - 3) == "end");
+}
