@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -83,13 +82,13 @@ Image render_on_ranks(JobHandle& j, const World& world, const RenderSettings& se
                       const SampleProgress& progress, std::vector<RankLine>& ranks,
                       std::string& farm_line) {
     RenderSettings shared = settings;
-    mpi::BatchFarm farm(j.job, world, shared, threads);
-    shared.offload = farm.offloader();
-    // Suspended batches need an arena (tbb::task::suspend).
-    tbb::task_arena arena(threads);
-    Image image = arena.execute([&] { return render(world, shared, report, preview, progress); });
+    mpi::BatchFarm farm(j.job, threads);
+    shared.offload = &farm.offload();
+    RenderReport mine;
+    if (!report) report = &mine;
+    Image image = render(world, shared, report, preview, progress);
     farm.stop();
-    const mpi::FarmStats stats = farm.stats();
+    const mpi::FarmStats stats = farm.stats(*report);
     for (const mpi::RankStats& r : stats.ranks)
         ranks.push_back(
             {r.rank, r.host, r.threads, r.batches, r.samples, r.rays(), r.busy_seconds});

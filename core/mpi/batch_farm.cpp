@@ -1,10 +1,9 @@
 #include "core/mpi/batch_farm.h"
 
 #include <chrono>
-#include <map>
+#include <cstring>
 
 #include <tbb/parallel_for.h>
-#include <tbb/task.h>
 
 #include "core/error.h"
 #include "core/mpi/message.h"
@@ -21,8 +20,16 @@ double seconds_since(Clock::time_point start) {
 
 static_assert(sizeof(Vec3) == 3 * sizeof(float), "colours travel as three floats each");
 
-/// A batch in flight beyond the ranks' threads, so that a rank never waits for its next batch.
-constexpr int kSpareSlots = 2;
+/// How much a rank is given to do ahead: batches while it has fewer than one more than its
+/// threads, or, once its speed is known, while the work queued there would take it less than
+/// this. Enough that it never waits for its next batch across the round trip of messages (a few
+/// polling intervals), little enough that the end of a level does not wait long for the last
+/// batches.
+constexpr double kQueueSeconds = 0.004;
+
+/// The communication threads' polling interval while a farm runs: messages wait at most this
+/// long to be seen; each poll wakes a thread that shares its core with the shading threads.
+constexpr int kPollMicroseconds = 250;
 
 struct BatchHeader {
     std::uint64_t id;
@@ -38,23 +45,11 @@ struct ResultHeader {
 
 } // namespace
 
-struct BatchFarm::Pending {
-    const float* x;
-    const float* y;
-    std::size_t n;
-    float cell;
-    Vec3* out;
-    WaveCounters* counters;
-    tbb::task::suspend_point tag;
-    bool failed = false;
-};
-
-BatchFarm::BatchFarm(Job& job, const World& world, const RenderSettings& settings, int threads)
-    : job_(job), channel_(std::make_unique<Channel>(job.comm())), world_(world),
-      settings_(settings) {
+BatchFarm::BatchFarm(Job& job, int threads)
+    : job_(job), channel_(std::make_unique<Channel>(job.comm())) {
     const std::vector<std::int64_t> threads_of = job.gather(std::int64_t(threads));
     const std::vector<std::string> hosts = job.gather(job.name());
-    free_slots_.assign(std::size_t(job.size()), 0);
+    load_.assign(std::size_t(job.size()), {});
     stats_.ranks.resize(std::size_t(job.size()));
     for (int r = 0; r < job.size(); ++r) {
         RankStats& s = stats_.ranks[std::size_t(r)];
@@ -64,9 +59,17 @@ BatchFarm::BatchFarm(Job& job, const World& world, const RenderSettings& setting
         const std::size_t open = name.find('('), close = name.rfind(')');
         s.host = open != std::string::npos && close > open ? name.substr(open + 1, close - open - 1)
                                                            : name;
-        if (r > 0) free_slots_[std::size_t(r)] = s.threads + kSpareSlots;
-        if (r > 0) total_slots_ += s.threads + kSpareSlots;
+        load_[std::size_t(r)].threads = std::max(s.threads, 1);
     }
+    offload_.remote.offer = [this](const float* x, const float* y, std::size_t n, float cell,
+                                   Vec3* out, std::function<void(bool)> done) {
+        return offer(x, y, n, cell, out, std::move(done));
+    };
+    offload_.remote.drain = [this] { drain(); };
+    offload_.counters = [this] {
+        const std::lock_guard lock(mutex_);
+        return counters_;
+    };
     comm_ = std::thread([this] { communicate(); });
 }
 
@@ -78,175 +81,144 @@ BatchFarm::~BatchFarm() {
     }
 }
 
-OffloadBatch BatchFarm::offloader() {
-    return [this](const float* x, const float* y, std::size_t n, float cell, Vec3* out,
-                  WaveCounters& counters) { return shade(x, y, n, cell, out, counters); };
+int BatchFarm::take_slot(std::size_t n) {
+    // Caller holds mutex_.
+    int best = 0;
+    double best_wait = 0.0;
+    for (int r = 1; r < job_.size(); ++r) {
+        const Load& l = load_[std::size_t(r)];
+        const double capacity = l.rate * double(l.threads); // samples per second
+        const double wait = capacity > 0 ? double(l.samples + n) / capacity : 0.0;
+        const bool room = l.batches < l.threads + 1 || (capacity > 0 && wait < kQueueSeconds);
+        if (room && (best == 0 || wait < best_wait)) best = r, best_wait = wait;
+    }
+    if (best) {
+        Load& l = load_[std::size_t(best)];
+        ++l.batches, l.samples += n;
+    }
+    return best;
 }
 
-bool BatchFarm::shade(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
-                      WaveCounters& counters) {
-    if (failed_) {
-        const std::lock_guard lock(mutex_);
-        throw Error(failure_);
+void BatchFarm::give_back_slot(int rank, std::size_t n, double busy_seconds) {
+    // Caller holds mutex_.
+    Load& l = load_[std::size_t(rank)];
+    --l.batches, l.samples -= n;
+    if (busy_seconds > 0) {
+        const double rate = double(n) / busy_seconds;
+        l.rate = l.rate > 0 ? 0.8 * l.rate + 0.2 * rate : rate;
     }
-    if (in_flight_.fetch_add(1) >= total_slots_) {
-        --in_flight_;
-        const Clock::time_point start = Clock::now();
-        WaveCounters here;
-        shade_batch(world_, settings_, x, y, n, cell, out, here);
-        const double busy = seconds_since(start);
-        counters.shadow += here.shadow;
-        counters.reflection += here.reflection;
-        counters.refraction += here.refraction;
-        const std::lock_guard lock(mutex_);
-        RankStats& s = stats_.ranks[0];
-        ++s.batches, s.samples += n, s.shadow += here.shadow, s.reflection += here.reflection,
-            s.refraction += here.refraction, s.busy_seconds += busy;
-        return true;
-    }
-    Pending p{x, y, n, cell, out, &counters, {}, false};
-    tbb::task::suspend([&](tbb::task::suspend_point tag) {
-        p.tag = tag;
-        {
-            const std::lock_guard lock(mutex_);
-            // Checked under the lock fail_all takes: a batch is either queued before a failure
-            // (and resumed by it) or not queued at all.
-            if (!failed_) {
-                submitted_.push_back(&p);
-                wake_.notify_one();
-                return;
-            }
-            p.failed = true;
-        }
-        --in_flight_;
-        tbb::task::resume(tag);
-    });
-    if (p.failed) {
-        const std::lock_guard lock(mutex_);
-        throw Error(failure_);
-    }
+}
+
+bool BatchFarm::offer(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+                      std::function<void(bool)> done) {
+    const std::lock_guard lock(mutex_);
+    if (failed_ || stopping_) return false; // drain reports the failure
+    const int to = take_slot(n);
+    if (to == 0) return false;
+    submitted_.push_back(Pending{x, y, n, cell, out, std::move(done), to});
+    ++taken_;
     return true;
 }
 
-void BatchFarm::fail_all(const std::string& error) {
-    // Caller holds no lock. Every waiting task resumes and throws the error.
-    std::deque<Pending*> waiting;
+void BatchFarm::drain() {
+    std::unique_lock lock(mutex_);
+    drained_.wait(lock, [&] { return taken_ == 0; });
+    if (failed_) throw Error(failure_);
+}
+
+void BatchFarm::fail(const std::string& error, std::deque<Pending>& queued,
+                     std::map<std::uint64_t, Pending>& outstanding) {
+    std::deque<Pending> waiting;
     {
         const std::lock_guard lock(mutex_);
         if (failure_.empty()) failure_ = error;
         failed_ = true;
         waiting.swap(submitted_);
     }
-    for (Pending* p : waiting) {
-        p->failed = true;
-        --in_flight_;
-        tbb::task::resume(p->tag);
-    }
+    std::size_t ended = 0;
+    for (Pending& p : queued) p.done(false), ++ended;
+    for (Pending& p : waiting) p.done(false), ++ended;
+    for (auto& [id, p] : outstanding) p.done(false), ++ended;
+    queued.clear(), outstanding.clear();
+    const std::lock_guard lock(mutex_);
+    taken_ -= ended;
+    drained_.notify_all();
 }
 
 void BatchFarm::communicate() {
     const MPI_Comm comm = channel_->comm();
-    std::map<std::uint64_t, std::pair<Pending*, int>> outstanding; // id: batch, rank
+    std::map<std::uint64_t, Pending> outstanding; // by id
+    std::deque<Pending> queued;
     std::uint64_t next_id = 0;
     Outbox outbox;
     std::vector<char> buf;
     double busy = 0.0;
     std::uint64_t received = 0;
-    std::deque<Pending*> batches;
-    auto fail = [&](const std::string& error) {
-        for (Pending* p : batches) {
-            p->failed = true;
-            --in_flight_;
-            tbb::task::resume(p->tag);
-        }
-        batches.clear();
-        for (auto& [id, entry] : outstanding) {
-            entry.first->failed = true;
-            --in_flight_;
-            tbb::task::resume(entry.first->tag);
-        }
-        outstanding.clear();
-        fail_all(error);
-    };
-    Backoff backoff;
     try {
         for (;;) {
-            bool stopping = false;
+            bool stopping;
             {
                 std::unique_lock lock(mutex_);
-                if (submitted_.empty() && !stopping_) wake_.wait_for(lock, backoff.next());
-                batches.swap(submitted_);
+                if (submitted_.empty() && !stopping_)
+                    drained_.wait_for(lock, std::chrono::microseconds(kPollMicroseconds));
+                queued.swap(submitted_);
                 stopping = stopping_;
             }
             const Clock::time_point start = Clock::now();
-            bool active = !batches.empty();
-            if (failed_) { // after a failure: resume them with the error
-                for (Pending* p : batches) {
-                    p->failed = true;
-                    --in_flight_;
-                    tbb::task::resume(p->tag);
-                }
-                batches.clear();
-            }
-            while (!batches.empty()) {
-                Pending* p = batches.front();
-                batches.pop_front();
-                int to = 1;
-                for (int r = 2; r < job_.size(); ++r)
-                    if (free_slots_[std::size_t(r)] > free_slots_[std::size_t(to)]) to = r;
-                --free_slots_[std::size_t(to)];
+            while (!queued.empty()) {
+                Pending p = std::move(queued.front());
+                queued.pop_front();
                 const std::uint64_t id = next_id++;
-                outstanding[id] = {p, to};
                 std::vector<char> msg;
-                msg.reserve(sizeof(BatchHeader) + 2 * p->n * sizeof(float));
-                put(msg, BatchHeader{id, std::uint32_t(p->n), p->cell});
-                put(msg, p->x, p->n);
-                put(msg, p->y, p->n);
+                msg.reserve(sizeof(BatchHeader) + 2 * p.n * sizeof(float));
+                put(msg, BatchHeader{id, std::uint32_t(p.n), p.cell});
+                put(msg, p.x, p.n);
+                put(msg, p.y, p.n);
+                const int to = p.to;
+                outstanding.emplace(id, std::move(p));
                 outbox.send(comm, to, kBatch, std::move(msg));
             }
             Incoming from;
             while (poll(comm, buf, from)) {
-                active = true;
                 received += buf.size();
                 Reader in(buf);
                 if (from.tag == kFailed) {
-                    fail(stats_.ranks[std::size_t(from.source)].host.empty()
-                             ? in.rest()
-                             : "rank " + std::to_string(from.source) + " (" +
-                                   stats_.ranks[std::size_t(from.source)].host + "): " + in.rest());
+                    fail("rank " + std::to_string(from.source) + " (" +
+                             stats_.ranks[std::size_t(from.source)].host + "): " + in.rest(),
+                         queued, outstanding);
                     continue;
                 }
                 if (from.tag != kResult) continue;
                 const auto h = in.get<ResultHeader>();
-                ++free_slots_[std::size_t(from.source)];
+                const auto it = outstanding.find(h.id);
                 {
                     const std::lock_guard lock(mutex_);
+                    give_back_slot(from.source, std::size_t(h.n), h.busy_seconds);
                     RankStats& s = stats_.ranks[std::size_t(from.source)];
                     ++s.batches, s.samples += h.n, s.shadow += h.shadow,
                         s.reflection += h.reflection, s.refraction += h.refraction,
                         s.busy_seconds += h.busy_seconds;
+                    if (it != outstanding.end())
+                        counters_.shadow += h.shadow, counters_.reflection += h.reflection,
+                            counters_.refraction += h.refraction;
                 }
-                const auto it = outstanding.find(h.id);
-                if (it == outstanding.end()) continue; // a batch given up after a failure
-                Pending* p = it->second.first;
+                if (it == outstanding.end()) continue; // a batch ended after a failure
+                Pending p = std::move(it->second);
                 outstanding.erase(it);
-                if (h.n != p->n) throw Error("MPI: a result's size differs from its batch's");
-                in.get(p->out, p->n);
-                p->counters->shadow += h.shadow;
-                p->counters->reflection += h.reflection;
-                p->counters->refraction += h.refraction;
-                --in_flight_;
-                tbb::task::resume(p->tag);
+                if (h.n != p.n) throw Error("MPI: a result's size differs from its batch's");
+                in.get(p.out, p.n);
+                p.done(true);
+                const std::lock_guard lock(mutex_);
+                if (--taken_ == 0) drained_.notify_all();
             }
             outbox.progress();
-            backoff.update(active);
             busy += seconds_since(start);
             if (stopping && outstanding.empty()) break;
         }
         for (int r = 1; r < job_.size(); ++r) outbox.send(comm, r, kStop, {});
         outbox.flush();
     } catch (const std::exception& e) {
-        fail(e.what());
+        fail(e.what(), queued, outstanding);
     }
     const std::lock_guard lock(mutex_);
     stats_.comm_seconds = busy;
@@ -260,13 +232,24 @@ void BatchFarm::stop() {
         const std::lock_guard lock(mutex_);
         stopping_ = true;
     }
-    wake_.notify_one();
+    drained_.notify_all();
     comm_.join();
 }
 
-FarmStats BatchFarm::stats() const {
+FarmStats BatchFarm::stats(const RenderReport& report) const {
     const std::lock_guard lock(mutex_);
-    return stats_;
+    FarmStats f = stats_;
+    RankStats& zero = f.ranks[0];
+    zero.samples = report.samples, zero.shadow = report.shadow_rays;
+    zero.reflection = report.reflection_rays, zero.refraction = report.refraction_rays;
+    zero.busy_seconds = report.shading_seconds;
+    zero.batches = report.batches;
+    for (std::size_t r = 1; r < f.ranks.size(); ++r) {
+        const RankStats& o = f.ranks[r];
+        zero.samples -= o.samples, zero.shadow -= o.shadow;
+        zero.reflection -= o.reflection, zero.refraction -= o.refraction;
+    }
+    return f;
 }
 
 // ---- the other ranks ----
@@ -295,7 +278,7 @@ bool serve_batches(Job& job, const World& world, const RenderSettings& settings,
         const MPI_Comm c = channel.comm();
         Outbox outbox;
         std::vector<char> buf;
-        Backoff backoff;
+        Backoff backoff(kPollMicroseconds, kPollMicroseconds);
         try {
             for (bool stop = false; !stop;) {
                 std::deque<std::pair<Tag, std::vector<char>>> out;
@@ -374,7 +357,6 @@ bool serve_batches(Job& job, const World& world, const RenderSettings& settings,
                     const std::lock_guard lock(mutex);
                     done.emplace_back(tag, std::move(msg));
                 }
-                done_ready.notify_one();
             }
         },
         tbb::simple_partitioner());

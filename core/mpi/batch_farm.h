@@ -1,9 +1,9 @@
 #pragma once
 // Stills across MPI ranks. Rank 0 runs the adaptive sampler, every decision in the order a
 // single process makes them, and offers each batch of sample positions (a tile of cells above
-// pixel size, a run of pixels below) to the other ranks: while one of them has a free slot the
-// batch goes there and rank 0's task is suspended (tbb::task::suspend, so its thread goes on
-// with other batches) until the colours come back; otherwise rank 0 shades it itself. Each rank
+// pixel size, a run of pixels below) to the other ranks (RemoteShade): while one of them has room
+// the batch goes there and rank 0's thread goes on with other batches, the colours being applied
+// when they come back (before the level ends); otherwise rank 0 shades it itself. Each rank
 // shades with its own TBB pool and shade_batch, so a batch's colours are the same wherever it is
 // shaded, and rank 0 adds them to the image in the order a single process does: the image is the
 // same, bit for bit, for any number of ranks (built from the same source for the same ISA).
@@ -12,6 +12,8 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -46,42 +48,63 @@ struct FarmStats {
 /// Rank 0's side. Construction and stop() are collective with serve_batches on the other ranks.
 class BatchFarm {
 public:
-    /// `threads`: rank 0's TBB threads; world and settings as rank 0 renders with them.
-    BatchFarm(Job& job, const World& world, const RenderSettings& settings, int threads);
+    /// `threads`: rank 0's TBB threads (for the statistics).
+    BatchFarm(Job& job, int threads);
     ~BatchFarm(); ///< stop() if not stopped yet
     BatchFarm(const BatchFarm&) = delete;
     BatchFarm& operator=(const BatchFarm&) = delete;
 
-    /// For RenderSettings::offload: shades every batch, here or on another rank. Throws
-    /// pips::Error with the failing rank's error once any rank has failed. Call render from
-    /// inside a tbb::task_arena (task_arena::execute), which suspension needs.
-    OffloadBatch offloader();
+    /// For RenderSettings::offload: takes a batch while some rank has room for it. drain
+    /// throws pips::Error with the failing rank's error once any rank has failed.
+    const Offload& offload() const { return offload_; }
 
     /// Ends the farm: the other ranks return from serve_batches. Stats are final after it.
     void stop();
-    FarmStats stats() const;
+    /// Every rank's share; rank 0's is what `report` (the render's) has beyond the others'.
+    FarmStats stats(const RenderReport& report) const;
 
 private:
-    struct Pending;
-    bool shade(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
-               WaveCounters& counters);
+    struct Pending {
+        const float* x;
+        const float* y;
+        std::size_t n;
+        float cell;
+        Vec3* out;
+        std::function<void(bool)> done;
+        int to; ///< the rank shading it
+    };
+    bool offer(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+               std::function<void(bool)> done);
+    void drain();
+    /// The rank to send a batch of n samples to, 0 for none (shade it here); counted as queued.
+    int take_slot(std::size_t n);
+    void give_back_slot(int rank, std::size_t n, double busy_seconds);
     void communicate();
-    void fail_all(const std::string& error);
+    /// Ends every batch not yet back with done(false), records the error.
+    void fail(const std::string& error, std::deque<Pending>& queued,
+              std::map<std::uint64_t, Pending>& outstanding);
 
     Job& job_;
     std::unique_ptr<Channel> channel_;
-    const World& world_;
-    const RenderSettings& settings_;
-    std::vector<int> free_slots_; ///< per rank (0 unused)
-    int total_slots_ = 0;
-    std::atomic<int> in_flight_{0};
-    std::atomic<bool> failed_{false};
+    Offload offload_;
+    /// What each rank (0 unused) has queued, and how fast it shades (samples per second and
+    /// thread, a running average of its batches; 0 until its first result).
+    struct Load {
+        int threads = 1;
+        int batches = 0;
+        std::uint64_t samples = 0;
+        double rate = 0.0;
+    };
+    std::vector<Load> load_;
 
     mutable std::mutex mutex_;
-    std::condition_variable wake_;
-    std::deque<Pending*> submitted_;
+    std::condition_variable drained_;
+    std::deque<Pending> submitted_;
+    std::size_t taken_ = 0; ///< batches offered and taken whose done has not returned
     bool stopping_ = false;
+    bool failed_ = false;
     std::string failure_;
+    WaveCounters counters_; ///< the other ranks' secondary rays
     FarmStats stats_;
     std::thread comm_;
 };

@@ -74,7 +74,7 @@ void farm_frames(Job& job, int frames, const RenderFrame& render_frame,
         const MPI_Comm c = channel.comm();
         Outbox outbox;
         std::vector<char> buf;
-        Backoff backoff;
+        Backoff backoff(250, 4000);
         int stopped = 0; // ranks told to stop, or gone after a failure
         auto fail = [&](const std::string& error) {
             const std::lock_guard lock(mutex);
@@ -180,7 +180,7 @@ bool serve_frames(Job& job, const RenderFrame& render_frame) {
     for (;;) {
         // Waiting for the answer: polled, so that the wait takes no core.
         Incoming from;
-        Backoff backoff;
+        Backoff backoff(250, 4000);
         while (!poll(c, buf, from)) {
             outbox.progress();
             std::this_thread::sleep_for(backoff.next());

@@ -106,19 +106,18 @@ bool poll(MPI_Comm comm, std::vector<char>& buf, Incoming& from);
 /// Sleeps a little: how a communication thread waits when nothing is happening.
 void nap();
 
-/// How long a communication thread sleeps between polls for messages: 20 us after something
-/// happened, doubling while nothing does, up to 1 ms. Sleeping in a condition variable (its own
-/// rank's events wake it at once) instead of blocking in MPI, whose waits spin: a spinning thread
-/// would take a core from the rank's shading threads, and waking every 100 us cost a 2-rank
-/// render on 2 cores 15% of its time in measurements (docs/mpi.md).
+/// How long a communication thread sleeps between polls for messages: `least` after something
+/// happened, doubling while nothing does, up to `most`. It sleeps in a condition variable
+/// instead of blocking in MPI, whose waits spin: a spinning thread would take a core from its
+/// rank's shading threads, which it shares the core with when a rank has one.
 class Backoff {
 public:
+    Backoff(int least_us, int most_us) : least_(least_us), most_(most_us), us_(least_us) {}
     std::chrono::microseconds next() const { return std::chrono::microseconds(us_); }
-    void update(bool active) { us_ = active ? kMin : std::min(2 * us_, kMax); }
+    void update(bool active) { us_ = active ? least_ : std::min(2 * us_, most_); }
 
 private:
-    static constexpr int kMin = 20, kMax = 1000;
-    int us_ = kMin;
+    int least_, most_, us_;
 };
 
 } // namespace pips::mpi

@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -81,10 +83,8 @@ struct Batch {
     void add(float px, float py, const Target& t) {
         x.push_back(px), y.push_back(py), target.push_back(t);
     }
-    /// Shades the batch and stores the colours; sums and counts are per pixel, row-major.
-    void shade(const ShadeSamples& shade_samples, float cell, double* sums, std::uint32_t* counts) {
-        colour.resize(x.size());
-        if (!x.empty()) shade_samples(x.data(), y.data(), x.size(), cell, colour.data());
+    /// Stores the shaded colours; sums and counts are per pixel, row-major.
+    void apply(double* sums, std::uint32_t* counts) {
         for (std::size_t i = 0; i < target.size(); ++i) {
             const Target& t = target[i];
             if (t.cell) t.cell->colour = colour[i];
@@ -97,6 +97,50 @@ struct Batch {
     }
 };
 
+/// Has the batch shaded, here or (when remote takes it) elsewhere, then applies its colours and
+/// calls after(samples). A batch taken by remote is applied when it comes back; the level's
+/// drain waits for that.
+void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
+                  const RemoteShade* remote, float cell, double* sums, std::uint32_t* counts,
+                  const std::function<void(std::size_t)>& after) {
+    Batch& b = *batch;
+    const std::size_t n = b.x.size();
+    b.colour.resize(n);
+    if (n > 0 && remote && remote->offer) {
+        Batch* raw = batch.get();
+        if (remote->offer(raw->x.data(), raw->y.data(), n, cell, raw->colour.data(),
+                          [raw, sums, counts, after](bool ok) {
+                              const std::unique_ptr<Batch> own(raw);
+                              if (!ok) return;
+                              own->apply(sums, counts);
+                              after(own->x.size());
+                          })) {
+            (void)batch.release(); // the done callback owns it now
+            return;
+        }
+    }
+    if (n > 0) shade(b.x.data(), b.y.data(), n, cell, b.colour.data());
+    b.apply(sums, counts);
+    after(n);
+}
+
+/// Waits for the batches remote took, also when leaving render_adaptive by an exception (their
+/// done callbacks write into the level's grids).
+struct DrainGuard {
+    const RemoteShade* remote;
+    void drain() const {
+        if (remote && remote->drain) remote->drain();
+    }
+    ~DrainGuard() {
+        if (std::uncaught_exceptions() == 0) return;
+        try {
+            drain();
+        } catch (...) {
+            // the exception already on its way is the one to report
+        }
+    }
+};
+
 /// Runs body(cx, cy) for every cell of a gw x gh grid, in parallel over tiles and within a tile
 /// in 4x4 blocks, then finish(batch) once per tile.
 template <class Body, class Finish>
@@ -104,13 +148,13 @@ void for_cells(int gw, int gh, int tile_size, Body&& body, Finish&& finish) {
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, gh, tile_size, 0, gw, tile_size),
         [&](const tbb::blocked_range2d<int>& tile) {
-            Batch batch;
+            auto batch = std::make_unique<Batch>();
             for (int by = tile.rows().begin(); by < tile.rows().end(); by += kBlock)
                 for (int bx = tile.cols().begin(); bx < tile.cols().end(); bx += kBlock)
                     for (int cy = by; cy < std::min(by + kBlock, tile.rows().end()); ++cy)
                         for (int cx = bx; cx < std::min(bx + kBlock, tile.cols().end()); ++cx)
-                            body(cx, cy, batch);
-            finish(batch);
+                            body(cx, cy, *batch);
+            finish(std::move(batch));
         },
         tbb::simple_partitioner());
 }
@@ -141,7 +185,9 @@ void check_adaptive_settings(const AdaptiveSettings& s) {
 }
 
 AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& shade,
-                               const LevelImage& on_level, const SampleProgress& progress) {
+                               const LevelImage& on_level, const SampleProgress& progress,
+                               const RemoteShade* remote) {
+    const DrainGuard guard{remote};
     check_adaptive_settings(s);
     const int W = s.width, H = s.height;
     const int P = ceil_log2(std::max(W, H)); // the pixel level; the root is 2^P pixels wide
@@ -158,9 +204,10 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         const float u = hash_uniform(s.seed, 0, 0, 0), v = hash_uniform(s.seed, 0, 0, 1);
         grid[0].x = jitter(0.0f, float(W), u);
         grid[0].y = jitter(0.0f, float(H), v);
-        Batch b;
-        b.add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
-        b.shade(shade, float(1 << P), nullptr, nullptr);
+        auto b = std::make_unique<Batch>();
+        b->add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
+        finish_batch(std::move(b), shade, nullptr, float(1 << P), nullptr, nullptr,
+                     [](std::size_t) {});
         shaded = 1;
     }
     auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
@@ -199,11 +246,14 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                                           std::uint64_t(cy) << 32 | std::uint64_t(cx), 1));
                 batch.add(c.x, c.y, {&c, 0, 0.0, {}});
             },
-            [&](Batch& batch) {
-                batch.shade(shade, float(cell), nullptr, nullptr);
-                const std::uint64_t done = shaded += batch.x.size();
-                if (progress) progress(level, levels, done);
+            [&](std::unique_ptr<Batch> batch) {
+                finish_batch(std::move(batch), shade, remote, float(cell), nullptr, nullptr,
+                             [&, level](std::size_t n) {
+                                 const std::uint64_t done = shaded += n;
+                                 if (progress) progress(level, levels, done);
+                             });
             });
+        guard.drain();
         grid = std::move(next);
         gw = nw;
         coarse_preview(level, grid, gw, cell);
@@ -310,7 +360,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
             [&](const auto& r) {
-                Batch batch;
+                auto batch = std::make_unique<Batch>();
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
                     const std::size_t p = next[i];
                     const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
@@ -341,15 +391,18 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                                     jitter(float(py) + float(cy) * csize, csize,
                                            hash_uniform(s.seed, std::uint64_t(level), key, 1));
                                 if (c) c->x = x, c->y = y;
-                                batch.add(x, y, {c, p, weight, parent.colour});
+                                batch->add(x, y, {c, p, weight, parent.colour});
                             }
                         }
                 }
-                batch.shade(shade, csize, sum.data(), result.samples_in_pixel.data());
-                const std::uint64_t done = shaded += batch.x.size();
-                if (progress) progress(level, levels, done);
+                finish_batch(std::move(batch), shade, remote, csize, sum.data(),
+                             result.samples_in_pixel.data(), [&, level](std::size_t n) {
+                                 const std::uint64_t done = shaded += n;
+                                 if (progress) progress(level, levels, done);
+                             });
             },
             tbb::simple_partitioner());
+        guard.drain();
         if (keep)
             for (std::size_t i = 0; i < next.size(); ++i)
                 depth[next[i]] = std::uint8_t(d + 1), offset[next[i]] = next_offset[i];

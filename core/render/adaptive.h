@@ -48,12 +48,27 @@ void check_adaptive_settings(const AdaptiveSettings& settings);
 using ShadeSamples =
     std::function<void(const float* x, const float* y, std::size_t n, float cell, Vec3* out)>;
 
+/// Shading batches somewhere else, later (an MPI job's rank 0 hands them to other ranks:
+/// core/mpi/batch_farm.h). offer(x, y, n, cell, out, done) returns false to leave the batch to
+/// ShadeSamples, here and now, or true when it has taken it: it then fills out[0 .. n) and calls
+/// done(true) once, from any thread, or done(false) when the batch failed; until then x, y and
+/// out stay valid and untouched. drain() returns once every taken batch's done has returned, and
+/// throws pips::Error when one failed. The sampler drains at the end of every level, so a level's
+/// decisions still read finished samples only, and the image is the same whoever shades.
+struct RemoteShade {
+    std::function<bool(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+                       std::function<void(bool ok)> done)>
+        offer;
+    std::function<void()> drain;
+};
+
 /// Called after each refinement level (0 .. levels - 1) with the image so far: the progressive
 /// preview, coarse to fine.
 using LevelImage = std::function<void(int level, int levels, const Image& image)>;
 
 /// Called after each batch of samples, from the thread that shaded it (so possibly from several
-/// at once): the level being refined and the samples shaded so far. For progress reports.
+/// at once; for a batch shaded remotely, the thread that called its done): the level being refined
+/// and the samples shaded so far. For progress reports.
 using SampleProgress = std::function<void(int level, int levels, std::uint64_t samples)>;
 
 struct AdaptiveResult {
@@ -64,7 +79,7 @@ struct AdaptiveResult {
 };
 
 AdaptiveResult render_adaptive(const AdaptiveSettings& settings, const ShadeSamples& shade,
-                               const LevelImage& on_level = {},
-                               const SampleProgress& progress = {});
+                               const LevelImage& on_level = {}, const SampleProgress& progress = {},
+                               const RemoteShade* remote = nullptr);
 
 } // namespace pips

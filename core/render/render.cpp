@@ -97,17 +97,28 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
             throw Error("unknown AOV '" + aov + "' (known: spp, depth, normal, albedo, cost)");
     }
     const auto start = std::chrono::steady_clock::now();
-    std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0};
+    std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0}, shading_ns{0}, batches{0};
     const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, float cell,
                                    Vec3* out) {
+        const auto t0 = std::chrono::steady_clock::now();
         WaveCounters counters;
-        if (!(settings.offload && settings.offload(x, y, n, cell, out, counters)))
-            shade_batch(world, settings, x, y, n, cell, out, counters);
+        shade_batch(world, settings, x, y, n, cell, out, counters);
         shadow += counters.shadow;
         reflection += counters.reflection;
         refraction += counters.refraction;
+        ++batches;
+        shading_ns += std::uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now() - t0)
+                                        .count());
     };
-    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level, progress);
+    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level, progress,
+                                            settings.offload ? &settings.offload->remote : nullptr);
+    if (settings.offload && settings.offload->counters) {
+        const WaveCounters elsewhere = settings.offload->counters();
+        shadow += elsewhere.shadow;
+        reflection += elsewhere.reflection;
+        refraction += elsewhere.refraction;
+    }
     Image image = std::move(result.image);
     const std::size_t pixels = image.pixel_count();
     if (want_spp) {
@@ -120,6 +131,8 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         report->shadow_rays = shadow;
         report->reflection_rays = reflection;
         report->refraction_rays = refraction;
+        report->shading_seconds = double(shading_ns) * 1e-9;
+        report->batches = batches;
         report->samples = result.samples;
         report->levels = result.levels;
         std::uint64_t total = 0;

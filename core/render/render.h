@@ -17,11 +17,13 @@ namespace pips {
 
 class RayLog;
 
-/// Shades a batch of samples somewhere else (another MPI rank: core/mpi/batch_farm.h): returns
-/// true when it has filled out[0 .. n) and added the batch's secondary rays to `counters`, false
-/// when the batch is to be shaded here. Called from render's tasks, as ShadeSamples is.
-using OffloadBatch = std::function<bool(const float* x, const float* y, std::size_t n, float cell,
-                                        Vec3* out, WaveCounters& counters)>;
+/// Shades some of render's batches somewhere else (other MPI ranks: core/mpi/batch_farm.h): the
+/// sampler's RemoteShade (offer, drain), and the secondary rays the batches it took traced,
+/// which render adds to its report after the last level.
+struct Offload {
+    RemoteShade remote;
+    std::function<WaveCounters()> counters;
+};
 
 struct RenderSettings {
     AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
@@ -40,8 +42,8 @@ struct RenderSettings {
     std::vector<std::string> aovs;
     /// Records the streams the render traces (WaveSettings::log); null: none.
     RayLog* ray_log = nullptr;
-    /// Offered every batch first; empty: every batch is shaded here.
-    OffloadBatch offload;
+    /// Offered every batch first; null: every batch is shaded here.
+    const Offload* offload = nullptr;
 };
 
 inline constexpr int kSppBins = 6; ///< 1, 4, 16, 64, 256, 1024 samples per pixel
@@ -59,6 +61,10 @@ struct RenderReport {
     std::vector<std::uint64_t> spp_histogram;
     int levels = 0;
     double seconds = 0.0;
+    /// Time this process's threads spent shading batches (summed over threads; the rest of
+    /// `seconds` x threads is the sampler's own work and idle time).
+    double shading_seconds = 0.0;
+    std::uint64_t batches = 0; ///< batches this process shaded (not those offloaded)
 };
 
 /// The AOV names render accepts.

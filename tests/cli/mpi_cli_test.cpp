@@ -164,21 +164,26 @@ TEST_CASE("mpirun pips render: ranks with different settings stop before any wor
 
 TEST_CASE("mpirun pips render: a rank that dies ends the job, and no image is written",
           "[cli][mpi]") {
-    // Rank 1 is killed (SIGKILL) 3 s into a render that takes far longer.
+    // Rank 1 is killed (SIGKILL) once rank 0 has written its first preview (so the render is
+    // under way there), in a render that takes far longer than that.
     fs::remove(dir() / "killed.png");
-    const std::string args = " render houseofcards -W 1280 -H 960 --spp 16 -j 1 -o killed.png";
+    fs::remove(dir() / "started.png");
+    const std::string args = " render houseofcards -W 1280 -H 960 --spp 16 -j 1 -o killed.png "
+                             "--preview started.png";
     const std::string mpmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
                              std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
-    const Result r = run(mpmd + "-np 1 " + pips_exe() + args + " : -np 1 timeout -s KILL 3 " +
-                         pips_exe() + args);
+    const std::string killer = "sh -c '" + std::string(PIPS_EXE) + args +
+                               " & p=$!; i=0; while [ ! -e started.png ] && [ $i -lt 1200 ]; "
+                               "do sleep 0.05; i=$((i+1)); done; kill -9 $p; wait $p'";
+    const Result r = run(mpmd + "-np 1 " + pips_exe() + args + " : -np 1 " + killer);
     CHECK(r.code != 0);
+    CHECK(fs::exists(dir() / "started.png"));
     CHECK(!fs::exists(dir() / "killed.png"));
     INFO(r.err);
     // Rank 0 says why in one line of its own (the launcher adds its report).
     const std::vector<std::string> errors = pips_errors(r.err);
     REQUIRE(errors.size() == 1);
     CHECK(errors[0].find("ended by its launcher") != std::string::npos);
-    CHECK(r.err.find("signal 9") != std::string::npos);
 }
 
 #endif

@@ -32,12 +32,13 @@ Image render_across(const World& world, const RenderSettings& settings, int thre
         return {};
     }
     RenderSettings shared = settings;
-    mpi::BatchFarm farm(job, world, shared, threads);
-    shared.offload = farm.offloader();
+    mpi::BatchFarm farm(job, threads);
+    shared.offload = &farm.offload();
+    // Rank 0's threads: an arena of that many.
     tbb::task_arena arena(threads);
     Image image = arena.execute([&] { return render(world, shared, report); });
     farm.stop();
-    *stats = farm.stats();
+    *stats = farm.stats(*report);
     return image;
 }
 
