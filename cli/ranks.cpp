@@ -105,7 +105,7 @@ Image render_on_ranks(JobHandle& j, const World& world, const RenderSettings& se
 }
 
 bool serve(JobHandle& j, const World& world, const RenderSettings& settings, int threads) {
-    return mpi::serve_batches(j.job, world, settings, threads);
+    return mpi::serve_batches(j.job, mpi::render_batches_with(world, settings), threads);
 }
 
 int fail_job(JobHandle&, const std::string& error) {

@@ -1,10 +1,12 @@
 // pips scenes, pips export, pips animate: the seed's built-in scenes listed, written out as
 // editable files, and the bendcard animation rendered frame by frame.
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -197,7 +199,19 @@ Run add_animate(CLI::App& app) {
             out.image = render(world, settings, &out.report);
             return out;
         };
+        // Per rank: frames, rays, rendering time.
+        struct Share {
+            int frames = 0;
+            double rays = 0, seconds = 0;
+        };
+        std::vector<Share> shares(std::size_t(job ? job_size(*job) : 1));
+        const auto start = std::chrono::steady_clock::now();
         const auto write_frame = [&](RenderedFrame&& frame) {
+            Share& share = shares[std::size_t(frame.rank)];
+            ++share.frames;
+            share.rays += double(frame.report.camera_rays + frame.report.shadow_rays +
+                                 frame.report.reflection_rays + frame.report.refraction_rays);
+            share.seconds += frame.report.seconds;
             char name[64];
             std::snprintf(name, sizeof name, "bendcard_%04d.png", frame.number);
             const std::string path = (dir / name).string();
@@ -220,6 +234,20 @@ Run add_animate(CLI::App& app) {
             }
         } else {
             for (int f = 0; f < o->frames; ++f) write_frame(render_frame(f));
+        }
+        if (!o->quiet) {
+            const double wall =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            double rays = 0;
+            for (const Share& share : shares) rays += share.rays;
+            std::fprintf(stderr, "pips animate: %d frames in %.2f s, %.2f Mrays/s\n", o->frames,
+                         wall, rays / wall * 1e-6);
+            for (std::size_t r = 0; job && r < shares.size(); ++r)
+                std::fprintf(stderr,
+                             "pips animate: rank %zu: %d frames, %.2fM rays, %.2f Mrays/s "
+                             "(%.2f s rendering)\n",
+                             r, shares[r].frames, shares[r].rays * 1e-6,
+                             shares[r].rays / wall * 1e-6, shares[r].seconds);
         }
         const std::string ffmpeg = o->no_video ? std::string() : find_on_path("ffmpeg");
         if (!ffmpeg.empty()) {

@@ -133,7 +133,10 @@ int main(int argc, char** argv) {
             std::string scene;
             job->broadcast(scene);
             if (scene.empty()) return 0;
-            if (!pips::mpi::serve_batches(*job, world_of(scene), still_settings(), threads_here()))
+            const pips::RenderSettings settings = still_settings();
+            if (!pips::mpi::serve_batches(*job,
+                                          pips::mpi::render_batches_with(world_of(scene), settings),
+                                          threads_here()))
                 return 1;
         }
     }

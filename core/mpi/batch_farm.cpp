@@ -263,7 +263,14 @@ struct Work {
 
 } // namespace
 
-bool serve_batches(Job& job, const World& world, const RenderSettings& settings, int threads) {
+BatchShader render_batches_with(const World& world, const RenderSettings& settings) {
+    return [&world, &settings](const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+                               WaveCounters& counters) {
+        shade_batch(world, settings, x, y, n, cell, out, counters);
+    };
+}
+
+bool serve_batches(Job& job, const BatchShader& shade, int threads) {
     const Channel channel(job.comm());
     job.gather(std::int64_t(threads));
     job.gather(job.name());
@@ -342,8 +349,8 @@ bool serve_batches(Job& job, const World& world, const RenderSettings& settings,
                     const Clock::time_point start = Clock::now();
                     colours.resize(w.header.n);
                     WaveCounters counters;
-                    shade_batch(world, settings, w.x.data(), w.y.data(), w.x.size(), w.header.cell,
-                                colours.data(), counters);
+                    shade(w.x.data(), w.y.data(), w.x.size(), w.header.cell, colours.data(),
+                          counters);
                     put(msg,
                         ResultHeader{w.header.id, w.header.n, counters.shadow, counters.reflection,
                                      counters.refraction, seconds_since(start)});

@@ -109,9 +109,17 @@ private:
     std::thread comm_;
 };
 
+/// How a rank shades a batch: shade_batch with its world and settings (render_batches_with), or
+/// anything else that fills out[0 .. n) and counts its secondary rays.
+using BatchShader = std::function<void(const float* x, const float* y, std::size_t n, float cell,
+                                       Vec3* out, WaveCounters& counters)>;
+
+/// shade_batch(world, settings, ...): what rank 0's render would do with the batch.
+BatchShader render_batches_with(const World& world, const RenderSettings& settings);
+
 /// Every rank but 0: shades the batches rank 0 sends with `threads` lanes of this rank's TBB
-/// pool, until rank 0 stops the farm. A batch that fails to shade sends its error to rank 0,
-/// which ends the render with it; the function then returns false.
-bool serve_batches(Job& job, const World& world, const RenderSettings& settings, int threads);
+/// pool, until rank 0 stops the farm. A batch that fails to shade (shade throws) sends its error
+/// to rank 0, which ends the render with it; the function then returns false.
+bool serve_batches(Job& job, const BatchShader& shade, int threads);
 
 } // namespace pips::mpi

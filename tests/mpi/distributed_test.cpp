@@ -3,6 +3,7 @@
 // with nobody to farm out to.
 
 #include <cstring>
+#include <mutex>
 
 #include <tbb/task_arena.h>
 
@@ -28,7 +29,7 @@ Image render_across(const World& world, const RenderSettings& settings, int thre
                     mpi::FarmStats* stats, RenderReport* report) {
     mpi::Job& job = test::mpi_job();
     if (job.rank() != 0) {
-        REQUIRE(mpi::serve_batches(job, world, settings, threads));
+        REQUIRE(mpi::serve_batches(job, mpi::render_batches_with(world, settings), threads));
         return {};
     }
     RenderSettings shared = settings;
@@ -113,6 +114,42 @@ TEST_CASE("frames across ranks are the single process's frames", "[mpi]") {
         CHECK(f.report.shadow_rays == report.shadow_rays);
         CHECK(f.report.spp_histogram == report.spp_histogram);
     }
+}
+
+TEST_CASE("a rank that fails to shade ends the still with its message on rank 0", "[mpi]") {
+    mpi::Job& job = test::mpi_job();
+    if (job.size() < 2) return;
+    const World world = scene::builtin_scene("test");
+    RenderSettings settings;
+    settings.sampling.width = 64, settings.sampling.height = 48;
+    settings.sampling.tile = 4;
+    const bool breaks = job.rank() == job.size() - 1;
+    if (job.rank() != 0) {
+        // The last rank fails on its third batch; the others shade.
+        int batches = 0;
+        std::mutex m;
+        const mpi::BatchShader shade = [&](const float* x, const float* y, std::size_t n,
+                                           float cell, Vec3* out, WaveCounters& counters) {
+            if (breaks) {
+                const std::lock_guard lock(m);
+                if (++batches == 3) throw Error("out of paint");
+            }
+            shade_batch(world, settings, x, y, n, cell, out, counters);
+        };
+        CHECK(mpi::serve_batches(job, shade, 1) == !breaks);
+        CHECK(job.agree("") == "");
+        return;
+    }
+    RenderSettings shared = settings;
+    mpi::BatchFarm farm(job, 1);
+    shared.offload = &farm.offload();
+    CHECK_THROWS_WITH(render(world, shared),
+                      Catch::Contains("rank " + std::to_string(job.size() - 1)) &&
+                          Catch::Contains("out of paint"));
+    // Rank 0 shades on alone after the failure until the level ends; then the farm stops and
+    // the job goes on.
+    farm.stop();
+    CHECK(job.agree("").empty());
 }
 
 TEST_CASE("a rank's error ends the render with that rank's message on rank 0", "[mpi]") {
