@@ -275,7 +275,7 @@ bool serve_batches(Job& job, const BatchShader& shade, int threads) {
     job.gather(std::int64_t(threads));
     job.gather(job.name());
     std::mutex mutex;
-    std::condition_variable work_ready, done_ready;
+    std::condition_variable work_ready, done_ready; // done_ready: the poll's sleep
     std::deque<Work> work;
     std::deque<std::pair<Tag, std::vector<char>>> done;
     bool closed = false;
@@ -285,20 +285,18 @@ bool serve_batches(Job& job, const BatchShader& shade, int threads) {
         const MPI_Comm c = channel.comm();
         Outbox outbox;
         std::vector<char> buf;
-        Backoff backoff(kPollMicroseconds, kPollMicroseconds);
         try {
             for (bool stop = false; !stop;) {
                 std::deque<std::pair<Tag, std::vector<char>>> out;
                 {
                     std::unique_lock lock(mutex);
-                    if (done.empty()) done_ready.wait_for(lock, backoff.next());
+                    if (done.empty())
+                        done_ready.wait_for(lock, std::chrono::microseconds(kPollMicroseconds));
                     out.swap(done);
                 }
-                bool active = !out.empty();
                 for (auto& [tag, bytes] : out) outbox.send(c, 0, tag, std::move(bytes));
                 Incoming from;
                 while (!stop && poll(c, buf, from)) {
-                    active = true;
                     if (from.tag == kStop) {
                         stop = true;
                     } else if (from.tag == kBatch) {
@@ -316,7 +314,6 @@ bool serve_batches(Job& job, const BatchShader& shade, int threads) {
                     }
                 }
                 outbox.progress();
-                backoff.update(active);
             }
             outbox.flush();
         } catch (const std::exception& e) {
@@ -339,7 +336,9 @@ bool serve_batches(Job& job, const BatchShader& shade, int threads) {
                 {
                     std::unique_lock lock(mutex);
                     work_ready.wait(lock, [&] { return closed || !work.empty(); });
-                    if (work.empty()) return;
+                    // Closed: rank 0 has every result it waits for (batches still queued here
+                    // were given up after another rank's failure).
+                    if (closed) return;
                     w = std::move(work.front());
                     work.pop_front();
                 }

@@ -22,6 +22,8 @@ namespace {
 
 constexpr int kMaxDepth = 5; ///< 4^5 = 1024 samples per pixel: regions of 1/32 pixel
 constexpr int kBlock = 4;    ///< samples are batched in 4x4 blocks of cells
+/// Samples below pixel size past which a batch for RemoteShade ends (at the next pixel).
+constexpr std::size_t kRemoteBatch = 2048;
 
 /// A region's sample: where it is and what it saw. `region` marks the cells of a pixel's grid
 /// that are regions of the grid's depth (the others repeat a coarser region); `split` is the
@@ -361,7 +363,22 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
             [&](const auto& r) {
                 auto batch = std::make_unique<Batch>();
+                const auto flush = [&] {
+                    finish_batch(std::move(batch), shade, remote, csize, sum.data(),
+                                 result.samples_in_pixel.data(), [&, level](std::size_t n) {
+                                     const std::uint64_t done = shaded += n;
+                                     if (progress) progress(level, levels, done);
+                                 });
+                };
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    // Batches for other processes end at a pixel past kRemoteBatch samples, so
+                    // that the ends of levels wait for smaller last batches. A pixel's samples
+                    // stay in one batch, added to its sum in the same order: the image does not
+                    // change.
+                    if (remote && batch->x.size() >= kRemoteBatch) {
+                        flush();
+                        batch = std::make_unique<Batch>();
+                    }
                     const std::size_t p = next[i];
                     const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
                     const Cell* g = &arena[d][offset[p]];
@@ -395,11 +412,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                             }
                         }
                 }
-                finish_batch(std::move(batch), shade, remote, csize, sum.data(),
-                             result.samples_in_pixel.data(), [&, level](std::size_t n) {
-                                 const std::uint64_t done = shaded += n;
-                                 if (progress) progress(level, levels, done);
-                             });
+                flush();
             },
             tbb::simple_partitioner());
         guard.drain();
