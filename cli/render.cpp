@@ -220,10 +220,7 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     // Under mpirun every rank runs this; rank 0 reads the reference, writes the files and
     // prints, the others shade what it sends them (core/mpi/batch_farm.h).
     const bool root = !job || job_rank(*job) == 0;
-    if (outputs.empty()) {
-        if (root) std::filesystem::create_directories("out");
-        outputs = {"out/" + stem + ".png", "out/" + stem + ".exr"};
-    }
+    if (outputs.empty()) outputs = {"out/" + stem + ".png", "out/" + stem + ".exr"};
     const auto warn = [root](const scene::Warning& w) {
         if (root) std::cerr << scene::format_warning(w) << "\n";
     };
@@ -234,6 +231,11 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     std::optional<World> world;
     std::string failed; // this rank's error, agreed on by all ranks before any work
     try {
+        if (root && o.outputs.empty()) {
+            std::error_code made;
+            std::filesystem::create_directories("out", made);
+            if (made) throw Error("cannot create the folder 'out': " + made.message());
+        }
         if (root && !o.reference.empty()) {
             reference = read_image(o.reference, Encoding::srgb);
             if (reference.width != o.width || reference.height != o.height)
@@ -249,12 +251,14 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
         else
             world.emplace(
                 scene::compile_scene(scene::load_scene(name, {}, warn), warn, nullptr, compile));
-    } catch (const Error& e) {
+    } catch (const std::exception& e) {
+        // Under mpirun every error goes to the agreement below, so that no rank is left waiting.
         if (!job) throw;
         failed = e.what();
     }
     if (job) {
-        if (failed.empty()) failed = check_same_settings(*job, settings_fingerprint(o, name));
+        const std::string mismatch = check_same_settings(*job, settings_fingerprint(o, name));
+        if (failed.empty()) failed = mismatch;
         const std::string error = job_agree(*job, failed);
         if (!error.empty()) return root ? fail_job(*job, error) : 1;
     }

@@ -178,13 +178,16 @@ Run add_animate(CLI::App& app) {
         // Under mpirun: frames on demand (core/mpi/frame_farm.h); rank 0 writes them all.
         const std::shared_ptr<JobHandle> job = start_job();
         const bool root = !job || job_rank(*job) == 0;
+        std::string failed;
         if (root) {
             std::error_code ec;
             fs::create_directories(dir, ec);
-            if (!fs::is_directory(dir)) {
-                if (!job) throw Error(o->dir + ": cannot create the output folder");
-                return fail_job(*job, o->dir + ": cannot create the output folder");
-            }
+            if (!fs::is_directory(dir)) failed = o->dir + ": cannot create the output folder";
+        }
+        if (!job && !failed.empty()) throw Error(failed);
+        if (job) { // every rank learns of rank 0's failure before the frames start
+            failed = job_agree(*job, failed);
+            if (!failed.empty()) return root ? fail_job(*job, failed) : 1;
         }
         std::unique_ptr<tbb::global_control> limit;
         if (o->threads > 0)

@@ -146,13 +146,13 @@ TEST_CASE("mpirun pips render --broadcast-scene renders a scene only rank 0 can 
     }
 }
 
-TEST_CASE("mpirun pips render: ranks with different settings stop before any work",
-          "[cli][mpi]") {
+TEST_CASE("mpirun pips render: ranks with different settings stop before any work", "[cli][mpi]") {
     fs::remove(dir() / "mixed.png");
     const std::string mpmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
                              std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
-    const Result r = run(mpmd + "-np 1 " + pips_exe() + " render test -W 32 -H 24 -o mixed.png : " +
-                         "-np 1 " + pips_exe() + " render test -W 48 -H 24 -o mixed.png");
+    const Result r =
+        run(mpmd + "-np 1 " + pips_exe() + " render test -W 32 -H 24 -o mixed.png : " + "-np 1 " +
+            pips_exe() + " render test -W 48 -H 24 -o mixed.png");
     CHECK(r.code != 0);
     CHECK(!fs::exists(dir() / "mixed.png"));
     const std::vector<std::string> errors = pips_errors(r.err);
@@ -160,6 +160,18 @@ TEST_CASE("mpirun pips render: ranks with different settings stop before any wor
     REQUIRE(errors.size() == 1);
     CHECK(errors[0].find("pips: rank 1 (") == 0);
     CHECK(errors[0].find("differ from rank 0's") != std::string::npos);
+}
+
+TEST_CASE("mpirun pips animate: an output folder rank 0 cannot make stops every rank",
+          "[cli][mpi]") {
+    // /proc takes no new folders; the other ranks must not wait for frames that never come.
+    const Result r = run(mpirun(2) + pips_exe() +
+                         " animate --frames 2 -W 32 -H 24 --no-video -o /proc/pips-frames");
+    CHECK(r.code == 1);
+    const std::vector<std::string> errors = pips_errors(r.err);
+    INFO(r.err);
+    REQUIRE(errors.size() == 1);
+    CHECK(errors[0].find("cannot create the output folder") != std::string::npos);
 }
 
 TEST_CASE("mpirun pips render: a rank that dies ends the job, and no image is written",
