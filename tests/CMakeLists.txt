@@ -32,4 +32,6 @@ if(PIPS_MPI)
       TIMEOUT 300)
   endforeach()
   target_compile_definitions(pips_tests PRIVATE PIPS_MPIRUN="${MPIEXEC_EXECUTABLE}")
+  # Building the tests (scripts/test builds pips_tests) builds these too: CTest runs both.
+  add_dependencies(pips_tests pips_mpi_tests)
 endif()
