@@ -37,7 +37,11 @@ namespace {
 /// The launcher ends every rank with SIGTERM when one of them dies or the job is cancelled;
 /// rank 0 then says so in one line (nothing has been written: outputs are written at the end,
 /// each atomically) and leaves.
+volatile std::sig_atomic_t error_reported = 0;
+
 extern "C" void on_terminate(int) {
+    // Rank 0 has printed why already (fail_job); the launcher ending it afterwards adds nothing.
+    if (error_reported) ::_exit(1);
     static const char text[] = "pips: the MPI job is being ended by its launcher (a rank failed "
                                "or the job was cancelled); no image written\n";
     const ssize_t n = ::write(STDERR_FILENO, text, sizeof text - 1);
@@ -110,6 +114,8 @@ bool serve(JobHandle& j, const World& world, const RenderSettings& settings, int
 
 int fail_job(JobHandle&, const std::string& error) {
     std::fprintf(stderr, "pips: %s\n", error.c_str());
+    std::fflush(stderr);
+    error_reported = 1;
     return 1;
 }
 
