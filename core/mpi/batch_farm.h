@@ -8,7 +8,6 @@
 // shaded, and rank 0 adds them to the image in the order a single process does: the image is the
 // same, bit for bit, for any number of ranks (built from the same source for the same ISA).
 
-#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>

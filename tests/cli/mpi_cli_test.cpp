@@ -30,10 +30,14 @@ std::string pips_exe() {
 
 /// mpirun's options for this machine: root allowed (CI), more ranks than cores, no binding (so
 /// each rank's TBB pool sees every core).
-std::string mpirun(int ranks) {
+/// The launcher with those options, for a command line of its own (MPMD: "-np 1 A : -np 1 B").
+std::string launcher() {
     return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-           std::string(PIPS_MPIRUN) + "' -np " + std::to_string(ranks) +
-           " --oversubscribe --bind-to none ";
+           std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
+}
+
+std::string mpirun(int ranks) {
+    return launcher() + "-np " + std::to_string(ranks) + " ";
 }
 
 Result run(const std::string& command) {
@@ -115,8 +119,7 @@ TEST_CASE("mpirun pips render --broadcast-scene renders a scene only rank 0 can 
     REQUIRE(run(pips_exe() + " export jack-die shared/scene -q").code == 0);
     const std::string args = " render scene/jack-die.iv -W 64 -H 48 -j 1 -q ";
     REQUIRE(run("cd shared && " + pips_exe() + args + "-o ../alone-file.exr").code == 0);
-    const std::string mpmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-                             std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
+    const std::string mpmd = launcher();
     // Rank 0 in shared/, rank 1 in elsewhere/; `extra` goes to both.
     auto two = [&](const std::string& out, const std::string& extra) {
         std::string command = mpmd;
@@ -148,8 +151,7 @@ TEST_CASE("mpirun pips render --broadcast-scene renders a scene only rank 0 can 
 
 TEST_CASE("mpirun pips render: ranks with different settings stop before any work", "[cli][mpi]") {
     fs::remove(dir() / "mixed.png");
-    const std::string mpmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-                             std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
+    const std::string mpmd = launcher();
     const Result r =
         run(mpmd + "-np 1 " + pips_exe() + " render test -W 32 -H 24 -o mixed.png : " + "-np 1 " +
             pips_exe() + " render test -W 48 -H 24 -o mixed.png");
@@ -182,8 +184,7 @@ TEST_CASE("mpirun pips render: a rank that dies ends the job, and no image is wr
     fs::remove(dir() / "started.png");
     const std::string args = " render houseofcards -W 1280 -H 960 --spp 16 -j 1 -o killed.png "
                              "--preview started.png";
-    const std::string mpmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '" +
-                             std::string(PIPS_MPIRUN) + "' --oversubscribe --bind-to none ";
+    const std::string mpmd = launcher();
     const std::string killer = "sh -c '" + std::string(PIPS_EXE) + args +
                                " & p=$!; i=0; while [ ! -e started.png ] && [ $i -lt 1200 ]; "
                                "do sleep 0.05; i=$((i+1)); done; kill -9 $p; wait $p'";
