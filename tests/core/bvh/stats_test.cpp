@@ -1,6 +1,8 @@
 // core/bvh/stats.h: the kernels count their work when given a TraversalStats, in any build, and
 // give the same hits with and without one.
 
+#include <limits>
+
 #include "core/geometry/geometry.h"
 
 #include "catch2/catch.hpp"
@@ -46,8 +48,18 @@ TEST_CASE("traversal statistics are counted when asked, with the same hits", "[b
     CHECK(shadow.rays == 3);
     CHECK(shadow.prim_tests > 0);
 
-    // Without a stats pointer nothing is written anywhere: a second struct stays zero.
+    // Only the lanes traced are counted: a struct handed to calls with no active lane, or whose
+    // only active lanes hold rays that trace nothing (NaN origin), stays zero.
     bvh::TraversalStats untouched;
-    (void)g.intersect1(ray, nullptr);
+    (void)g.intersect<W>(rays, first_lanes<W>(0), &untouched);
+    (void)g.occluded<W>(rays, first_lanes<W>(0), &untouched);
+    const RayK<W> nan_rays{Vec3v<W>(Vec3{std::numeric_limits<float>::quiet_NaN(), 0.2f, 5}),
+                           Vec3v<W>(Vec3{0, 0, -1}), vfloat<W>(0.0f), vfloat<W>(kInf)};
+    CHECK(lane(g.intersect<W>(nan_rays, first_lanes<W>(W), &untouched).prim, 0) < 0);
+    CHECK(movemask(g.occluded<W>(nan_rays, first_lanes<W>(W), &untouched)) == 0u);
     CHECK(untouched.rays == 0);
+    CHECK(untouched.node_visits == 0);
+    CHECK(untouched.prim_tests == 0);
+    CHECK(untouched.packet_steps == 0);
+    CHECK(untouched.active_lanes == 0);
 }
