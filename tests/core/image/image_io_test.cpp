@@ -542,9 +542,11 @@ TEST_CASE("image_io: exrheader accepts a written EXR", "[image_io]") {
     image.add_channel("normal.X");
     const std::string path = tmp("exrheader.exr"), out = tmp("exrheader.txt");
     pips::write_exr(image, path);
-    if (std::system("command -v exrheader >/dev/null") != 0) {
-        WARN("exrheader is not on PATH: not checked");
-        return;
+    // Required, not skipped: a missing tool would otherwise pass with nothing checked, and
+    // scripts/setup installs it.
+    {
+        INFO("exrheader is not on PATH: install the Debian package openexr (scripts/setup does)");
+        REQUIRE(std::system("command -v exrheader >/dev/null 2>&1") == 0);
     }
     REQUIRE(std::system(("exrheader '" + path + "' >'" + out + "' 2>&1").c_str()) == 0);
     const std::string text = get(out);
