@@ -12,6 +12,7 @@
 #include "core/mpi/frame_farm.h"
 #include "scene/builtin.h"
 #include "tests/mpi/mpi_test_job.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -43,6 +44,18 @@ Image render_across(const World& world, const RenderSettings& settings, int thre
     return image;
 }
 
+/// Rank 0: every other rank's verdict on its own part (gathered; 1 when its checks held), so
+/// that a rank whose part went wrong fails the test where it is reported. Collective.
+void check_every_rank(mpi::Job& job, bool mine, const std::string& what) {
+    const std::vector<std::int64_t> verdicts = job.gather(std::int64_t(mine ? 1 : 0));
+    if (job.rank() != 0) return;
+    REQUIRE(verdicts.size() == std::size_t(job.size()));
+    for (int r = 1; r < job.size(); ++r) {
+        INFO("rank " << r << ": " << what);
+        CHECK(verdicts[std::size_t(r)] == 1);
+    }
+}
+
 } // namespace
 
 TEST_CASE("a still across ranks is the single process's image, bit for bit", "[mpi]") {
@@ -62,6 +75,7 @@ TEST_CASE("a still across ranks is the single process's image, bit for bit", "[m
     const Image across = render_across(world, settings, threads, &stats, &across_report);
     if (job.rank() != 0) return;
     INFO(scene << ", " << job.size() << " ranks, " << threads << " threads on rank 0");
+    pips::test::require_finite(across);
     RenderReport alone_report;
     const Image alone = render(world, settings, &alone_report);
     CHECK(same_bits(across, alone));
@@ -108,6 +122,7 @@ TEST_CASE("frames across ranks are the single process's frames", "[mpi]") {
         REQUIRE(f.number < 3);
         CHECK(!seen[f.number]);
         seen[f.number] = true;
+        pips::test::require_finite(f.image);
         RenderReport report;
         CHECK(same_bits(f.image, render(worlds[f.number], settings, &report)));
         CHECK(f.report.samples == report.samples);
@@ -118,11 +133,24 @@ TEST_CASE("frames across ranks are the single process's frames", "[mpi]") {
 
 TEST_CASE("a rank that fails to shade ends the still with its message on rank 0", "[mpi]") {
     mpi::Job& job = test::mpi_job();
-    if (job.size() < 2) return;
     const World world = scene::builtin_scene("test");
     RenderSettings settings;
     settings.sampling.width = 64, settings.sampling.height = 48;
     settings.sampling.tile = 4;
+    if (job.size() == 1) {
+        // Nobody to fail: the farm with no one to hand batches to renders the single process's
+        // image, and the job goes on.
+        mpi::BatchFarm farm(job, 1);
+        RenderSettings shared = settings;
+        shared.offload = &farm.offload();
+        Image image;
+        CHECK_NOTHROW(image = render(world, shared));
+        farm.stop();
+        pips::test::require_finite(image);
+        CHECK(same_bits(image, render(world, settings)));
+        CHECK(job.agree("").empty());
+        return;
+    }
     const bool breaks = job.rank() == job.size() - 1;
     if (job.rank() != 0) {
         // The last rank fails on its third batch; the others shade.
@@ -130,14 +158,21 @@ TEST_CASE("a rank that fails to shade ends the still with its message on rank 0"
         std::mutex m;
         const mpi::BatchShader shade = [&](const float* x, const float* y, std::size_t n,
                                            float cell, Vec3* out, WaveCounters& counters) {
-            if (breaks) {
+            {
                 const std::lock_guard lock(m);
-                if (++batches == 3) throw Error("out of paint");
+                if (++batches == 3 && breaks) throw Error("out of paint");
             }
             shade_batch(world, settings, x, y, n, cell, out, counters);
         };
-        CHECK(mpi::serve_batches(job, shade, 1) == !breaks);
-        CHECK(job.agree("") == "");
+        const bool served = mpi::serve_batches(job, shade, 1);
+        CHECK(served == !breaks);
+        // The failing rank got as far as the batch that threw (it may shade more that were
+        // already queued before rank 0 closes the farm).
+        if (breaks) CHECK(batches >= 3);
+        const bool agreed = job.agree("").empty();
+        CHECK(agreed);
+        check_every_rank(job, served == !breaks && (!breaks || batches >= 3) && agreed,
+                         "served to the end, or failed on its third batch");
         return;
     }
     RenderSettings shared = settings;
@@ -150,32 +185,45 @@ TEST_CASE("a rank that fails to shade ends the still with its message on rank 0"
     // the job goes on.
     farm.stop();
     CHECK(job.agree("").empty());
+    check_every_rank(job, true, "served to the end, or failed on its third batch");
 }
 
 TEST_CASE("a rank's error ends the render with that rank's message on rank 0", "[mpi]") {
     mpi::Job& job = test::mpi_job();
-    if (job.size() < 2) return;
     RenderSettings settings;
     settings.sampling.width = 32, settings.sampling.height = 24;
-    // The last rank renders a frame that throws; rank 0 must get its message, not hang.
+    // The last rank renders a frame that throws; rank 0 must get its message, not hang. With one
+    // rank that is rank 0 itself, whose own error ends the farm.
+    const int last = job.size() - 1;
+    std::vector<std::string> non_finite; // rank 0's frames with a NaN or inf, and where
     const mpi::RenderFrame frame = [&](int f) -> mpi::Frame {
-        if (job.rank() == job.size() - 1) throw Error("cannot render frame " + std::to_string(f));
+        if (job.rank() == last) throw Error("cannot render frame " + std::to_string(f));
         mpi::Frame out;
         out.number = f;
         out.image = render(scene::builtin_scene("test"), settings, &out.report);
+        const std::string bad = pips::test::first_non_finite(out.image);
+        if (!bad.empty()) non_finite.push_back("frame " + std::to_string(f) + ": " + bad);
         return out;
     };
     if (job.rank() != 0) {
-        CHECK(mpi::serve_frames(job, frame) == (job.rank() != job.size() - 1));
-        CHECK(job.agree("") == "");
+        const bool served = mpi::serve_frames(job, frame);
+        CHECK(served == (job.rank() != last));
+        const bool agreed = job.agree("").empty();
+        CHECK(agreed);
+        CHECK(non_finite.empty());
+        check_every_rank(job, served == (job.rank() != last) && agreed && non_finite.empty(),
+                         "served to the end (the last rank: failed on a frame)");
         return;
     }
     // Enough frames that the failing rank surely asks for one.
     CHECK_THROWS_WITH(mpi::farm_frames(job, 200, frame, [](mpi::Frame&&) {}),
-                      Catch::Contains("rank " + std::to_string(job.size() - 1)) &&
+                      (job.size() == 1 ? Catch::Contains("cannot render frame 0")
+                                       : Catch::Contains("rank " + std::to_string(last))) &&
                           Catch::Contains("cannot render frame"));
+    for (const std::string& bad : non_finite) FAIL_CHECK(bad);
     // And the job goes on: the next collective step works.
     CHECK(job.agree("").empty());
+    check_every_rank(job, true, "served to the end (the last rank: failed on a frame)");
 }
 
 TEST_CASE("agree names the first failing rank", "[mpi]") {
