@@ -178,21 +178,29 @@ TEST_CASE("mpirun pips animate: an output folder rank 0 cannot make stops every 
 
 TEST_CASE("mpirun pips render: a rank that dies ends the job, and no image is written",
           "[cli][mpi]") {
-    // Rank 1 is killed (SIGKILL) once rank 0 has written its first preview (so the render is
-    // under way there), in a render that takes far longer than that.
+    // Rank 1 is killed (SIGKILL) on an event, not after a time: as soon as rank 0 has written
+    // its first preview. That preview is the coarsest level's, shaded by rank 0 alone before it
+    // hands any batch out, so rank 1 has passed every collective step and rank 0 still has
+    // every finer level ahead, each of which waits for the batches it gives rank 1 (a dead
+    // rank returns none). There is no time limit on the wait: should the preview never come,
+    // the ctest timeout ends the test.
     fs::remove(dir() / "killed.png");
     fs::remove(dir() / "started.png");
     const std::string args = " render houseofcards -W 1280 -H 960 --spp 16 -j 1 -o killed.png "
                              "--preview started.png";
     const std::string mpmd = launcher();
     const std::string killer = "sh -c '" + std::string(PIPS_EXE) + args +
-                               " & p=$!; i=0; while [ ! -e started.png ] && [ $i -lt 1200 ]; "
-                               "do sleep 0.05; i=$((i+1)); done; kill -9 $p; wait $p'";
+                               " & p=$!; while [ ! -e started.png ]; do sleep 0.01; done; "
+                               "kill -9 $p; wait $p'";
     const Result r = run(mpmd + "-np 1 " + pips_exe() + args + " : -np 1 " + killer);
+    INFO(r.err);
     CHECK(r.code != 0);
     CHECK(fs::exists(dir() / "started.png"));
     CHECK(!fs::exists(dir() / "killed.png"));
-    INFO(r.err);
+    // Rank 0 was still rendering when it was ended: it wrote its first preview of 14 levels
+    // (1280 px is 2^11 wide, 16 spp two more) and not its last.
+    CHECK(r.err.find("pips render: preview level 1 of 14\n") != std::string::npos);
+    CHECK(r.err.find("pips render: preview level 14 of 14\n") == std::string::npos);
     // Rank 0 says why in one line of its own (the launcher adds its report).
     const std::vector<std::string> errors = pips_errors(r.err);
     REQUIRE(errors.size() == 1);
