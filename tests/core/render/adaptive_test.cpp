@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/render/adaptive.h"
 #include "core/render/sample_hash.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -45,6 +46,7 @@ TEST_CASE("flat images get exactly the minimum samples", "[render][adaptive]") {
         const AdaptiveResult r = render_adaptive(s, shader([](float, float) {
                                                      return Vec3{0.25f, 0.5f, 0.75f};
                                                  }));
+        pips::test::require_finite(r.image);
         std::uint64_t total = 0;
         for (std::uint32_t n : r.samples_in_pixel) {
             CHECK(n == std::uint32_t(spp_min));
@@ -66,6 +68,7 @@ TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][a
         render_adaptive(settings(w, h, 1, 64), shader([&](float x, float) {
                             return x < edge ? Vec3{1, 1, 1} : Vec3{0.05f, 0.05f, 0.05f};
                         }));
+    pips::test::require_finite(r.image);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const std::uint32_t n = samples_at(r, w, x, y);
@@ -74,11 +77,13 @@ TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][a
         }
         CHECK(samples_at(r, w, 20, y) > 4); // the edge pixel is refined below a quarter pixel
     }
-    // The edge pixel converges to the covered fraction (0.37 of white) much better than one
-    // sample would (which gives 1 or 0.05).
+    // The edge pixel converges to the covered fraction (0.37 of white): measured, the worst
+    // row is off by 0.025 at 64 spp, by 0.12 with the same sampler stopped at 16 spp, 0.35 at 4
+    // and 0.60 at 1 (one sample gives 1 or 0.05). 0.04 holds at 64 and fails at 16 and below.
     for (int y = 0; y < h; ++y) {
+        INFO("row " << y << ", " << samples_at(r, w, 20, y) << " samples");
         const float v = r.image.pixel(20, y)[0];
-        CHECK(std::fabs(v - (0.37f + 0.63f * 0.05f)) < 0.15f);
+        CHECK(std::fabs(v - (0.37f + 0.63f * 0.05f)) < 0.04f);
     }
 }
 
@@ -91,6 +96,7 @@ TEST_CASE("the maximum is never exceeded, and noise reaches it", "[render][adapt
                                                              std::uint64_t(y * 4096.0f), 0, 0);
                                 return Vec3{v, v, v};
                             }));
+        pips::test::require_finite(r.image);
         std::uint32_t most = 0;
         for (std::uint32_t n : r.samples_in_pixel) {
             CHECK(n >= 1);
@@ -112,6 +118,8 @@ TEST_CASE("regions are averaged by area", "[render][adaptive]") {
     };
     const AdaptiveResult r16 = render_adaptive(settings(9, 7, 16, 16), left(0.25f));
     const AdaptiveResult r4 = render_adaptive(settings(9, 7, 4, 4), left(0.5f));
+    pips::test::require_finite(r16.image);
+    pips::test::require_finite(r4.image);
     for (std::size_t i = 0; i < r16.image.pixel_count(); ++i) {
         CHECK(r16.image.rgb[3 * i] == Approx(0.25).epsilon(1e-6));
         CHECK(r4.image.rgb[3 * i] == Approx(0.5).epsilon(1e-6));
@@ -131,6 +139,7 @@ TEST_CASE("samples lie in the image, one per region, with the first kept", "[ren
                 out[i] = Vec3{x[i], y[i], 0};
             }
         });
+    pips::test::require_finite(r.image);
     CHECK(seen.size() == std::size_t(w * h * 4));
     std::vector<int> per_cell(std::size_t(w * h * 4), 0);
     for (const auto& [x, y] : seen) {
@@ -159,6 +168,7 @@ TEST_CASE("the image does not depend on threads or tiles", "[render][adaptive]")
         return r;
     };
     const AdaptiveResult a = render_with(1, 16), b = render_with(2, 16), c = render_with(2, 4);
+    pips::test::require_finite(a.image);
     CHECK(a.image.rgb == b.image.rgb);
     CHECK(a.image.rgb == c.image.rgb);
     CHECK(a.samples_in_pixel == b.samples_in_pixel);
@@ -166,6 +176,7 @@ TEST_CASE("the image does not depend on threads or tiles", "[render][adaptive]")
     CHECK(a.samples == c.samples);
     s.seed = 8;
     const AdaptiveResult d = render_with(2, 16);
+    pips::test::require_finite(d.image);
     CHECK(d.image.rgb != a.image.rgb); // the seed moves the samples
 }
 
@@ -179,9 +190,11 @@ TEST_CASE("every level is shown, coarse to fine", "[render][adaptive]") {
         [&](int level, int count, const Image& img) {
             CHECK(count == 5 + 2 + 1); // 32 = 2^5 covers 20 pixels; 16 spp is 2 levels more
             CHECK(img.width == 20);
+            CHECK(pips::test::first_non_finite(img).empty()); // a preview is a render too
             levels.push_back(level);
             if (level == 0) first = img.rgb;
         });
+    pips::test::require_finite(r.image);
     REQUIRE(levels.size() == 8);
     for (int i = 0; i < 8; ++i) CHECK(levels[std::size_t(i)] == i);
     // The root level is one region: one colour everywhere.
