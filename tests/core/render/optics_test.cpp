@@ -204,8 +204,24 @@ TEST_CASE("area lights: 9 shadow rays in full light or shadow, 45 in the penumbr
     CHECK(lit > 0.0f);
     CHECK(dark == 0.0f);
     CHECK(soft > 0.0f);
-    CHECK(soft < shade_at(2.0f, 9, 1).first + 0.5f); // refined, still a penumbra value
-    CHECK(shade_at(2.0f, 9, 1).second == 9);         // refinement off
+    // From (2, 0, 0.1) the square hides the half of the light with x > 0 (the line to it crosses
+    // y = 2 at x >= 1). The right answer is then 0.8 times the cosine averaged over the light,
+    // counting the visible half only: 0.3478 (a midpoint sum over the light). Measured, the 45
+    // refined rays are off by 0.008, the 9 unrefined ones by 0.037: 0.015 holds refined and
+    // fails unrefined.
+    double penumbra = 0.0;
+    const int cells = 400;
+    for (int j = 0; j < cells; ++j)
+        for (int i = 0; i < cells; ++i) {
+            const double lx = -0.5 + (i + 0.5) / cells, lz = -0.5 + (j + 0.5) / cells;
+            if (lx < 0.0)
+                penumbra += 4.0 / std::sqrt((lx - 2) * (lx - 2) + 16 + (lz - 0.1) * (lz - 0.1));
+        }
+    penumbra *= 0.8 / (double(cells) * cells);
+    const auto [unrefined, unrefined_rays] = shade_at(2.0f, 9, 1);
+    CHECK(unrefined_rays == 9); // refinement off
+    CHECK(soft == Approx(penumbra).margin(0.015));
+    CHECK(std::fabs(soft - penumbra) < std::fabs(unrefined - penumbra)); // refining helps
     // Lit, the estimate is the Lambert term averaged over the light: near that of a point light
     // at its centre (0, 4, 0), seen from (-2, 0, 0.1): diffuse 0.8 times cos = 4 / |(2, 4, 0.1)|.
     CHECK(lit == Approx(0.8f * 4.0f / std::sqrt(20.01f)).epsilon(0.05));
