@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <initializer_list>
+#include <optional>
+#include <string>
 
 #include <unistd.h>
 
@@ -13,6 +16,7 @@
 #include "scene/iv_write.h"
 #include "scene/load.h"
 #include "scene/seed_scenes.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -44,6 +48,31 @@ Image small_render(const World& w) {
     return render(w, s);
 }
 
+/// The lowest (or highest) z of the vertices of the meshes whose names start with one of the
+/// prefixes; none when no mesh does.
+std::optional<float> extreme_z(const scene::Description& d,
+                               std::initializer_list<std::string> names, bool lowest) {
+    std::optional<float> z;
+    for (const scene::Mesh& m : d.meshes) {
+        bool named = false;
+        for (const std::string& n : names) named = named || m.name.rfind(n, 0) == 0;
+        if (!named) continue;
+        for (const Vec3& v : m.positions)
+            if (!z || (lowest ? v.z < *z : v.z > *z)) z = v.z;
+    }
+    return z;
+}
+
+template <class... Names>
+std::optional<float> lowest_point(const scene::Description& d, const Names&... names) {
+    return extreme_z(d, {std::string(names)...}, true);
+}
+
+template <class... Names>
+std::optional<float> highest_point(const scene::Description& d, const Names&... names) {
+    return extreme_z(d, {std::string(names)...}, false);
+}
+
 int csg_trees(const scene::Description& d) {
     return int(d.csg_trees.size());
 }
@@ -73,19 +102,51 @@ TEST_CASE("the seed's scenes hold their cards and dice", "[scene][seed]") {
 }
 
 TEST_CASE("a card resting on the table sits on it; one on a card clears it", "[scene][seed]") {
+    // The cards placed first in their scenes, with nothing under them: each must touch the
+    // table, neither sunk into it nor floating over it. Its lowest point is the lowest vertex
+    // of its meshes (flat triangles between them; the corners, cut from the same cells, are
+    // higher). The composer leaves kClearance (0.015 cm) under the height field's lowest
+    // point, and the tessellation misses that point by up to 0.011 cm (warp 0.25, measured
+    // 0.0255 in all): 0.03 cm, a tenth of a millimetre past both, where a card lying on
+    // another card is at least 0.18 cm up.
+    constexpr float kRestTolerance = 0.03f;
+    struct Resting {
+        const char* scene;
+        const char* card;
+    } on_table[] = {{"bigdiecards", "card0"},
+                    {"houseofcards", "card0"},
+                    {"jack-die", "card0"},
+                    {"spread", "card0"},
+                    {"twocards", "card0"}};
+    for (const Resting& e : on_table) {
+        INFO(e.scene << " " << e.card);
+        const scene::Description d = scene::seed_scene(e.scene, scene::texture_dir());
+        REQUIRE(lowest_point(d, "table").has_value());
+        const float table_top = *highest_point(d, "table");
+        CHECK(*lowest_point(d, "table") == table_top); // flat
+        const std::optional<float> card =
+            lowest_point(d, std::string(e.card) + "Face", std::string(e.card) + "Back");
+        REQUIRE(card.has_value());
+        CHECK(*card >= table_top);
+        CHECK(*card <= table_top + kRestTolerance);
+    }
+
     const scene::Description d = scene::seed_scene("twocards", scene::texture_dir());
+    // The second card is said to rest on the first, not on the table: it clears the table by
+    // more than a card resting there would.
+    CHECK(*lowest_point(d, "card1Face", "card1Back") > kRestTolerance);
     const World w = scene::compile_scene(d);
     // Straight down across the middle of the pair: cards everywhere, none floating high.
-    int on_table = 0;
+    int on_table_hits = 0;
     for (float x = -3.0f; x <= 3.0f; x += 0.25f) {
         Ray r{{x, 0.3f, 10}, {0, 0, -1}, 0.0f, kInf};
         const Hit top = w.geometry.intersect1(r);
         REQUIRE(top.prim >= 0);
         CHECK(10.0f - top.t < 1.2f); // no card floats higher than its bend allows
-        on_table += 10.0f - top.t < 0.1f;
+        on_table_hits += 10.0f - top.t < 0.1f;
     }
     // The upper card rests on the lower one's raised edge, its middle above the lower's.
-    CHECK(on_table == 0);
+    CHECK(on_table_hits == 0);
 }
 
 TEST_CASE("every seed scene renders the same through its export, bit for bit",
@@ -101,6 +162,8 @@ TEST_CASE("every seed scene renders the same through its export, bit for bit",
         CHECK(built_in.geometry.triangle_count() == exported.geometry.triangle_count());
         CHECK(built_in.lights.size() == exported.lights.size());
         const Image a = small_render(built_in), b = small_render(exported);
+        pips::test::require_finite(a);
+        pips::test::require_finite(b);
         REQUIRE(a.rgb.size() == b.rgb.size());
         CHECK(std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0);
     }
