@@ -1,10 +1,12 @@
 // The pips executable as a user runs it: exit codes, one-line errors, files written or not.
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,18 +33,47 @@ fs::path tmp(const std::string& name) {
     return fs::path(PIPS_TEST_TMP) / "cli" / name;
 }
 
+/// The subcommands `pips --help` lists: the first word of each line of its "Subcommands:" section
+/// indented by two spaces (a description wrapped onto the next line is indented further).
+std::vector<std::string> listed_subcommands(const std::string& help) {
+    std::vector<std::string> names;
+    std::istringstream in(help);
+    std::string line;
+    bool inside = false;
+    while (std::getline(in, line)) {
+        if (!inside) {
+            inside = line.rfind("Subcommands:", 0) == 0;
+            continue;
+        }
+        if (line.empty()) break;
+        if (line.size() < 3 || line.compare(0, 2, "  ") != 0 || line[2] == ' ') continue;
+        names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    }
+    return names;
+}
+
 } // namespace
 
 TEST_CASE("every subcommand has --help", "[cli]") {
-    for (const char* sub : {"render", "info", "compare"}) {
-        const Result r = run_pips(std::string(sub) + " --help");
-        INFO(sub);
-        CHECK(r.code == 0);
-        CHECK(r.out.find("Usage") != std::string::npos);
-    }
     const Result top = run_pips("--help");
-    CHECK(top.code == 0);
-    CHECK(top.out.find("render") != std::string::npos);
+    REQUIRE(top.code == 0);
+    // Taken from the top-level help, so that a new subcommand is checked without editing this
+    // test; the eight README.md documents are there at least.
+    const std::vector<std::string> subs = listed_subcommands(top.out);
+    {
+        INFO("pips --help:\n" << top.out);
+        REQUIRE(subs.size() >= 8);
+        for (const char* documented :
+             {"render", "scenes", "export", "animate", "cardgen", "card-art", "info", "compare"})
+            CHECK(std::find(subs.begin(), subs.end(), documented) != subs.end());
+    }
+    for (const std::string& sub : subs) {
+        const Result r = run_pips(sub + " --help");
+        INFO("pips " << sub << " --help -> " << r.code << "\n" << r.out << r.err);
+        CHECK(r.code == 0);
+        CHECK(r.out.find("Usage: pips " + sub + " ") != std::string::npos);
+        CHECK(r.err.empty());
+    }
 }
 
 TEST_CASE("bad arguments: one line on stderr and exit 2", "[cli]") {
