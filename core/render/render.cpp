@@ -44,7 +44,8 @@ void add_centre_aovs(const World& world, Image& image, bool want_depth, bool wan
             const bool found = hit.prim >= 0;
             const Vec3 ng = found && dot(hit.ng, centre.dir) > 0.0f ? -hit.ng : hit.ng;
             const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-            if (depth) depth[i] = found ? hit.t : kInf;
+            // 0 where nothing is hit, as the normal and the albedo: an image holds no inf.
+            if (depth) depth[i] = found ? hit.t : 0.0f;
             for (int k = 0; k < 3 && normal[0]; ++k) normal[k][i] = found ? ng[k] : 0.0f;
             if (albedo[0]) {
                 const Vec3 a = found ? shading_point(world, hit, centre.at(hit.t)).material.diffuse

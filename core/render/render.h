@@ -72,6 +72,7 @@ const std::vector<std::string>& render_aov_names();
 
 /// Adds the AOVs traced from each pixel's centre ray to `image` (its size gives the rays), in
 /// this order: "depth", "normal.X/Y/Z", "albedo.R/G/B", "cost" (see RenderSettings::aovs).
+/// Where the centre ray hits nothing, depth, normal and albedo are 0 (every value finite).
 void add_centre_aovs(const World& world, Image& image, bool depth, bool normal, bool albedo,
                      bool cost);
 
