@@ -113,7 +113,7 @@ std::vector<Boundary> crossings(const Leaf& leaf, std::int32_t index, const Ray&
         const TriangleInput& t = leaf.triangles[i];
         const TriangleHit<1> h = intersect_triangle<1>(tri, true, t.v0, t.v1, t.v2);
         if (!h.hit || !std::isfinite(h.t)) continue;
-        out.push_back({h.t, cross(t.v1 - t.v0, t.v2 - t.v0), index, std::int32_t(i)});
+        out.push_back({h.t, triangle_normal(t), index, std::int32_t(i)});
     }
     std::sort(out.begin(), out.end(), [](const Boundary& a, const Boundary& b) {
         return a.t < b.t || (a.t == b.t && a.prim < b.prim);
@@ -480,7 +480,7 @@ CsgHit first_boundary(const Spans& s, float tmin, float tmax) {
 CsgHit intersect1(const Tree& tree, const Ray& ray, EvalCounters* counters) {
     if (tree.nodes().empty() || !finite_rays<1>(ray)) return {};
     CsgHit h = first_boundary(evaluate_root(tree, ray, counters), ray.tmin, ray.tmax);
-    if (h.hit) h.at.n = normalize(h.at.n);
+    if (h.hit) h.at.n = normalize_scaled(h.at.n);
     return h;
 }
 

@@ -164,7 +164,7 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
         const vbool<K> full = float_mask(count == I(X));
         overflow = overflow | (m & full);
         m = m & !full;
-        const Vec3 ng = cross(t.v1 - t.v0, t.v2 - t.v0);
+        const Vec3 ng = triangle_normal(t);
         const F s = dot(Vec3v<K>(ng), ray.dir); // as leaf_spans: dot(n, dir)
         vbool<K> placed = !m;
         for (int c = X - 1; c >= 0; --c) {

@@ -357,7 +357,7 @@ inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t pr
     Vec3 n;
     if (l.kind == LeafKind::mesh || l.kind == LeafKind::surface) {
         const TriangleInput& t = l.triangles[std::size_t(prim)];
-        n = cross(t.v1 - t.v0, t.v2 - t.v0);
+        n = triangle_normal(t);
     } else {
         n = analytic_normal(l, ray, (code & 2) != 0);
     }
@@ -452,7 +452,7 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
         const vbool<K> flip = float_mask((code & I(1)) == I(1));
         Vec3v<K> m = transform_normal<K>(l.world_to_object, select(exit, s.n1, s.n0));
         m = select(flip, -m, m);
-        normal = select(lane_mask<K>(same), normalize(m), normal);
+        normal = select(lane_mask<K>(same), normalize_scaled(m), normal);
     }
     h.n = normal;
     if (!one_by_one) return h;
@@ -466,7 +466,7 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     for (int i = 0; i < K; ++i) {
         if (!(one_by_one >> i & 1)) continue;
         if (hits >> i & 1) {
-            const Vec3 n = normalize(packet::boundary_normal(tree, cd[i], pr[i], rays[i]));
+            const Vec3 n = normalize_scaled(packet::boundary_normal(tree, cd[i], pr[i], rays[i]));
             nx[i] = n.x, ny[i] = n.y, nz[i] = n.z;
         } else if (redo >> i & 1) {
             const CsgHit s = intersect1(tree, rays[i], counters);

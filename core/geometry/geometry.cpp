@@ -354,7 +354,7 @@ void finish_hit(const Data& d, Hit& h) {
     } else {
         h.prim = d.shape_id[shape_slot(PrimKind(h.kind))][i];
     }
-    h.ng = normalize(h.ng);
+    h.ng = normalize_scaled(h.ng);
 }
 
 // ---- packets -------------------------------------------------------------------------------
@@ -626,7 +626,7 @@ bool coherent(const RayK<K>& rays, const vbool<K>& active) {
 template <int K>
 void finish_packet(const Data& d, HitK<K>& hit, const vbool<K>& found) {
     using I = vint<K>;
-    hit.ng = select(found, normalize(hit.ng), hit.ng);
+    hit.ng = select(found, normalize_scaled(hit.ng), hit.ng);
     const vbool<K> tri = found & float_mask(hit.kind == I(std::int32_t(PrimKind::triangle)));
     if (any(tri))
         hit.prim =
@@ -721,7 +721,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
                 d.x1.push_back(t.v1.x), d.y1.push_back(t.v1.y), d.z1.push_back(t.v1.z);
                 d.x2.push_back(t.v2.x), d.y2.push_back(t.v2.y), d.z2.push_back(t.v2.z);
                 d.triangle_id.push_back(std::int32_t(id));
-                d.normal.push_back(cross(t.v1 - t.v0, t.v2 - t.v0));
+                d.normal.push_back(triangle_normal(t));
             }
         } else if (kind == PrimKind::csg) {
             n.first = std::uint32_t(d.csg.size());

@@ -77,6 +77,10 @@ struct TriangleRay {
     }
 };
 
+/// The largest edge function the float test trusts: 2^64, so that t_scaled (an edge function
+/// times a vertex distance) stays finite for vertices up to about 1e19 from the ray origin.
+inline constexpr float kEdgeLimit = 18446744073709551616.0f;
+
 template <int K>
 struct TriangleHit {
     vbool<K> hit;
@@ -103,7 +107,11 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
     F w = bx * ay - by * ax;
 
     const F zero(0.0f);
-    const vbool<K> on_edge = (u == zero) | (v == zero) | (w == zero);
+    // Edge functions beyond 2^64 (vertices more than about 4e9 from the origin of the ray) may
+    // have overflowed, or t_scaled below may: those lanes are recomputed in double too, as are
+    // those whose products underflowed to 0 (vertices within about 1e-20).
+    const F big = max(abs(u), max(abs(v), abs(w)));
+    const vbool<K> on_edge = (u == zero) | (v == zero) | (w == zero) | !(big <= F(kEdgeLimit));
     if (any(on_edge & active)) {
         alignas(64) float lu[K], lv[K], lw[K];
         alignas(64) float lax[K], lay[K], lbx[K], lby[K], lcx[K], lcy[K];
@@ -111,9 +119,18 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
         store(lax, ax), store(lay, ay), store(lbx, bx), store(lby, by), store(lcx, cx),
             store(lcy, cy);
         for (int l = 0; l < K; ++l) {
-            lu[l] = float(double(lcx[l]) * lby[l] - double(lcy[l]) * lbx[l]);
-            lv[l] = float(double(lax[l]) * lcy[l] - double(lay[l]) * lcx[l]);
-            lw[l] = float(double(lbx[l]) * lay[l] - double(lby[l]) * lax[l]);
+            double du = double(lcx[l]) * lby[l] - double(lcy[l]) * lbx[l];
+            double dv = double(lax[l]) * lcy[l] - double(lay[l]) * lcx[l];
+            double dw = double(lbx[l]) * lay[l] - double(lby[l]) * lax[l];
+            // Only their signs and ratios matter (t and the barycentrics are quotients of
+            // linear forms in them): out of float's comfortable range they are brought near 1
+            // by a power of two, which keeps both.
+            const double m = std::fmax(std::fabs(du), std::fmax(std::fabs(dv), std::fabs(dw)));
+            if (m > 0 && std::isfinite(m) && (m > kEdgeLimit || m < 1.0 / kEdgeLimit)) {
+                const int e = std::ilogb(m);
+                du = std::ldexp(du, -e), dv = std::ldexp(dv, -e), dw = std::ldexp(dw, -e);
+            }
+            lu[l] = float(du), lv[l] = float(dv), lw[l] = float(dw);
         }
         u = load<K>(lu), v = load<K>(lv), w = load<K>(lw);
     }

@@ -1,11 +1,35 @@
 #pragma once
 // Vec3 (the scalar Vec3v<1> of simd/) and the scalar helpers geometry and shading need.
 
+#include <algorithm>
 #include <cmath>
 
 #include "simd/vec3v.h"
 
 namespace pips {
+
+/// The power of two nearest below x (x in [p, 2p)), for x > 0 and finite; 1 otherwise. Exponents
+/// stay within [-126, 126], so that the power and its reciprocal are both normal floats.
+/// Multiplying by a power of two is exact, so a computation done in units of it rounds exactly
+/// as the unscaled one wherever that one neither overflows nor underflows: scaling changes only
+/// the extreme cases, and changes them from inf or 0 to the right answer.
+inline float power_of_two_below(float x) {
+    if (!(x > 0.0f) || !std::isfinite(x)) return 1.0f;
+    return std::ldexp(1.0f, std::clamp(std::ilogb(x), -126, 126));
+}
+
+/// v / |v| for a v of any finite magnitude: v is first scaled by a power of two that brings its
+/// largest component near 1, so |v|^2 neither overflows (components above about 1.8e19) nor
+/// underflows (below about 1e-19). For every other v the result is normalize(v), bit for bit.
+/// The zero vector still gives NaN, as normalize does. K = 1 is the scalar twin.
+template <int K>
+inline Vec3v<K> normalize_scaled(const Vec3v<K>& v) {
+    const vfloat<K> m = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    // The biased exponent of m (its sign bit is clear), kept where 2^(127 - e) is a normal float.
+    const vint<K> e = min(max(float_as_int(m) >> 23, vint<K>(1)), vint<K>(253));
+    const vfloat<K> scale = int_as_float((vint<K>(254) - e) << 23);
+    return normalize(v * scale);
+}
 
 /// Index of the largest component (0, 1 or 2); ties go to the lower index.
 inline int max_dimension(const Vec3& v) {
@@ -16,6 +40,15 @@ inline float max_component(const Vec3& v) {
 }
 inline float min_component(const Vec3& v) {
     return std::fmin(v.x, std::fmin(v.y, v.z));
+}
+
+/// The direction of a x b, not normalised, with a and b in units of a power of two near their
+/// largest component: bit for bit the plain cross product's direction (a power-of-two multiple of
+/// it) for ordinary vectors, and neither inf (components of 1e20, whose products overflow) nor
+/// zero (components of 1e-30, whose products underflow) for extreme ones.
+inline Vec3 cross_direction(const Vec3& a, const Vec3& b) {
+    const float inv = 1.0f / power_of_two_below(max_component(max(abs(a), abs(b))));
+    return cross(a * inv, b * inv);
 }
 
 /// Two unit vectors that make (t, b, n) a right-handed orthonormal basis for a unit n, without a

@@ -84,7 +84,8 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
         const AreaPoint& p = sc.area_points[a];
         const Light& light = world.lights[p.light];
         const Material& m = *p.material;
-        const Vec3 front = cross(light.edge_u, light.edge_v);
+        // Only its sign is used: the direction, which does not overflow for huge lights.
+        const Vec3 front = cross_direction(light.edge_u, light.edge_v);
         // Jitter from the point itself, so it does not depend on batches or threads.
         std::uint32_t bits[3];
         std::memcpy(bits, &p.origin, sizeof bits);
@@ -100,7 +101,7 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
                 sc.area_rays_of[a] += 1;
                 // Behind the point's surface or the light's back: this ray sees nothing.
                 if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) continue;
-                const Vec3 seen = phong(m, p.normal, normalize(to), p.view, light.intensity);
+                const Vec3 seen = phong(m, p.normal, normalize_scaled(to), p.view, light.intensity);
                 // Short of the light's own surface, which may be geometry too.
                 sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
                 sc.area_of.push_back(a);
