@@ -27,3 +27,18 @@ foreach(reader iv csg)
   target_link_libraries(pips_fuzz_${reader} PRIVATE pips_fuzz_readers)
   target_link_options(pips_fuzz_${reader} PRIVATE ${PIPS_FUZZ_FLAGS})
 endforeach()
+
+# The extreme scenes of issue 17 rendered under the sanitizers: a plain executable (no libFuzzer),
+# with the core and scene libraries it links. Those carry ASan and UBSan only when the build is
+# configured with -DPIPS_SANITIZE=ON (scripts/test does), so that a report inside the renderer
+# is caught where it happens.
+add_executable(pips_extreme_scenes extreme_scenes_main.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/extreme_scenes.cpp)
+target_link_libraries(pips_extreme_scenes PRIVATE pips_scene)
+target_compile_options(pips_extreme_scenes PRIVATE -fsanitize=address,undefined
+  -fno-sanitize-recover=undefined -fno-omit-frame-pointer -Wno-unknown-warning-option)
+target_link_options(pips_extreme_scenes PRIVATE -fsanitize=address,undefined)
+if(NOT PIPS_SANITIZE)
+  message(WARNING "pips_extreme_scenes: the core and scene libraries are not sanitized "
+    "without -DPIPS_SANITIZE=ON")
+endif()

@@ -1,0 +1,38 @@
+#pragma once
+// Valid but extreme scenes (issue 17, "No NaN or inf reaches an image"): degenerate and sliver
+// triangles, spheres of radius 0 and 1e30, geometry near 1e30 and 1e-30, coincident CSG faces,
+// a CSG tree 200 deep, area lights of zero and huge area, ior 1 and 10, clear solids, 1000
+// lights, cameras inside solids. Each is a scene::Description built in code, the way the
+// readers would fill one, for the renderer to show without a NaN or inf in any pixel.
+//
+// Catch2-free: the sanitizer executable (tests/fuzz/extreme_scenes_main.cpp) uses it too.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scene/description.h"
+
+namespace pips::test {
+
+struct ExtremeScene {
+    std::string name;
+    std::string what; ///< one line: what makes it hard
+    scene::Description description;
+    /// Fraction of the pixels that must be brighter than black (some channel above 0) in a
+    /// 32x24 render: 0 when the case makes no promise beyond finite pixels (say why where the
+    /// scene is built).
+    float min_lit_fraction = 0.0f;
+    /// Non-empty for a case the renderer does not get right yet (a bug found and not fixed):
+    /// what goes wrong. Such cases are run by a test that may fail, and reported, not hidden.
+    std::string known_issue;
+};
+
+/// Every extreme scene, in a fixed order. Scenes with texture maps read a small image that is
+/// written into `scratch` (created if missing) the first time.
+std::vector<ExtremeScene> extreme_scenes(const std::filesystem::path& scratch);
+
+/// The fraction of pixels of an RGB buffer (3 floats a pixel) with some channel above 0.
+float lit_fraction(const std::vector<float>& rgb);
+
+} // namespace pips::test
