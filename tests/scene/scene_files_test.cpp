@@ -8,6 +8,7 @@
 #include "scene/compile.h"
 #include "scene/load.h"
 #include "scene/scene_files.h"
+#include "tests/support/finite_image.h"
 #include "tests/support/run_pips.h"
 
 #include "catch2/catch.hpp"
@@ -80,6 +81,8 @@ TEST_CASE("a scene loaded from its bundle renders as from its files, with the fi
     RenderSettings s;
     s.sampling.width = 48, s.sampling.height = 36;
     const Image a = render(from_files, s), b = render(from_bundle, s);
+    test::require_finite(a);
+    test::require_finite(b);
     REQUIRE(a.rgb.size() == b.rgb.size());
     CHECK(a.rgb == b.rgb);
 }

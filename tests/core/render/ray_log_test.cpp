@@ -8,6 +8,7 @@
 #include "core/render/ray_log.h"
 #include "core/render/render.h"
 #include "scene/builtin.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -35,6 +36,8 @@ TEST_CASE("a ray log holds every ray the render traced, by kind", "[render][ray_
     RayLog log;
     settings.ray_log = &log;
     const Image image = render(world, settings, &logged_report);
+    test::require_finite(plain);
+    test::require_finite(image);
     // Recording changes nothing.
     REQUIRE(image.rgb.size() == plain.rgb.size());
     CHECK(std::memcmp(image.rgb.data(), plain.rgb.data(), image.rgb.size() * sizeof(float)) == 0);

@@ -13,6 +13,7 @@
 #include "core/render/wavefront.h"
 #include "core/render/whitted.h"
 #include "scene/builtin.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -34,6 +35,7 @@ TEST_CASE("the test scene matches its golden image", "[render]") {
     // purpose. Tolerance: the EXR's half-float rounding, under 1e-3 RMSE.
     const World world = scene::builtin_scene("test");
     const Image image = render(world, small(32, 24));
+    test::require_finite(image);
     const Image golden = read_image(std::string(PIPS_TEST_DATA) + "/golden_test_32x24.exr");
     REQUIRE(golden.width == 32);
     const double error = rmse(image, golden);
@@ -53,6 +55,8 @@ TEST_CASE("the renderer gives one image for any thread count", "[render]") {
     RenderReport r1, r2;
     tbb::task_arena(1).execute([&] { one = render(world, s, &r1); });
     tbb::task_arena(2).execute([&] { two = render(world, s, &r2); });
+    test::require_finite(one);
+    test::require_finite(two);
     CHECK(one.rgb == two.rgb);
     REQUIRE(one.channels.size() == 5);
     for (std::size_t c = 0; c < one.channels.size(); ++c)
@@ -112,6 +116,7 @@ TEST_CASE("albedo and cost AOVs describe each pixel's centre ray", "[render][aov
     s.sampling.spp_max = 1;
     s.aovs = {"albedo", "cost"};
     const Image image = render(world, s);
+    test::require_finite(image);
     REQUIRE(image.channels.size() == 4);
     CHECK(image.channels[0].name == "albedo.R");
     CHECK(image.channels[3].name == "cost");

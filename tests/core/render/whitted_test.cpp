@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/render/whitted.h"
 #include "scene/builtin.h"
+#include "tests/support/finite_image.h"
 
 #include "catch2/catch.hpp"
 
@@ -61,6 +62,7 @@ TEST_CASE("a lit sphere: red where lit head-on, background around it", "[render]
     s.height = 33;
     s.samples_per_side = 1;
     const Image img = render_whitted(one_sphere(), s);
+    test::require_finite(img);
     const float* centre = img.pixel(16, 16);
     // Head-on: n.l = 1, diffuse red 1, light 1.
     CHECK(centre[0] == Approx(1.0f).margin(1e-3));
@@ -87,6 +89,8 @@ TEST_CASE("the image is bit-identical for 1 and 2 threads", "[render][whitted]")
         tbb::global_control c(tbb::global_control::max_allowed_parallelism, 2);
         two = render_whitted(w, s);
     }
+    test::require_finite(one);
+    test::require_finite(two);
     REQUIRE(one.rgb.size() == two.rgb.size());
     CHECK(std::memcmp(one.rgb.data(), two.rgb.data(), one.rgb.size() * sizeof(float)) == 0);
     REQUIRE(one.channels.size() == 4);
