@@ -542,4 +542,18 @@ Image read_image(const std::string& path, Encoding encoding) {
     throw Error("'" + path + "' is not a PNG, JPEG, PPM or EXR image");
 }
 
+std::uint64_t image_pixels(const std::string& path) {
+    int w = 0, h = 0, components = 0;
+    if (stbi_info(path.c_str(), &w, &h, &components) && w > 0 && h > 0)
+        return std::uint64_t(w) * std::uint64_t(h);
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i window = file.header().dataWindow();
+        return std::uint64_t(window.max.x - window.min.x + 1) *
+               std::uint64_t(window.max.y - window.min.y + 1);
+    } catch (...) {
+        return 0; // not an EXR file either, or a broken one: read_image reports it
+    }
+}
+
 } // namespace pips

@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing images: OpenEXR, PNG and binary PPM out; PNG, JPEG, PPM/PGM and OpenEXR in.
 
+#include <cstdint>
 #include <string>
 
 #include "core/image/image.h"
@@ -46,5 +47,10 @@ void write_image(const Image& image, const std::string& path);
 /// Throws pips::Error naming path if the file cannot be read, is of none of these formats, or is
 /// truncated or malformed; never returns a partial image.
 Image read_image(const std::string& path, Encoding encoding = Encoding::srgb);
+
+/// Width times height of the image in `path`, read from its header only (for memory estimates
+/// before the image is decoded); 0 when the file is not a readable PNG, JPEG, PPM or EXR image
+/// (read_image then says why).
+std::uint64_t image_pixels(const std::string& path);
 
 } // namespace pips

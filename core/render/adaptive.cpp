@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "core/io/memory.h"
 #include "core/render/sample_hash.h"
 
 namespace pips {
@@ -353,6 +354,11 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         for (std::size_t i = 0; i < next.size(); ++i)
             next_offset[i] = std::uint32_t(i * child_cells);
         if (keep) {
+            // The one allocation whose size the scene decides: checked, so that a refinement too
+            // deep for the machine ends with what it needed rather than the OOM killer.
+            require_memory("refining " + std::to_string(next.size()) + " pixels to " +
+                               std::to_string(child_cells) + " samples each",
+                           next.size() * child_cells * sizeof(Cell));
             deeper[d + 1] = std::make_unique_for_overwrite<Cell[]>(next.size() * child_cells);
             arena[d + 1] = deeper[d + 1].get();
         }
