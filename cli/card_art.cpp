@@ -2,15 +2,20 @@
 
 #include "scene/card_art.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
+#include "cli/output_paths.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
+#include "core/io/memory.h"
 #include "scene/card_textures.h"
 
 namespace pips::cli {
@@ -33,25 +38,34 @@ Run add_card_art(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "card-art", "Write the generated card faces, back, emboss bump map and table textures "
                     "as PNG files into a folder");
-    cmd->add_option("dir", o->dir, "Folder to write into (created if missing)")->required();
+    cmd->add_option("dir", o->dir, "Folder to write into (created if missing)")
+        ->required()
+        ->check(output_folder_validator());
     cmd->add_option("-W,--width", o->width, "Card texture width in pixels")
-        ->check(CLI::Range(63, 16384))
+        ->check(integer_in(63, 16384))
         ->capture_default_str();
     cmd->add_option("-H,--height", o->height, "Card texture height in pixels")
-        ->check(CLI::Range(88, 16384))
+        ->check(integer_in(88, 16384))
         ->capture_default_str();
     cmd->add_option("--table-size", o->table_size, "Side of the square felt and wood textures")
-        ->check(CLI::Range(16, 16384))
+        ->check(integer_in(16, 16384))
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "Seed of the emboss, felt and wood noise")
+        ->check(seed_value(32))
         ->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [o] {
         const auto start = std::chrono::steady_clock::now();
-        std::error_code ec;
-        std::filesystem::create_directories(o->dir, ec);
-        if (!std::filesystem::is_directory(o->dir))
-            throw Error(o->dir + ": cannot create the output folder");
+        // Each texture is drawn in float RGB (12 bytes a pixel) and encoded (3 more), one at a
+        // time.
+        const std::uint64_t card_pixels = std::uint64_t(o->width) * std::uint64_t(o->height);
+        const std::uint64_t table_pixels =
+            std::uint64_t(o->table_size) * std::uint64_t(o->table_size);
+        require_memory("drawing " + std::to_string(o->width) + "x" + std::to_string(o->height) +
+                           " card and " + std::to_string(o->table_size) + "x" +
+                           std::to_string(o->table_size) + " table textures",
+                       2 * 15 * std::max(card_pixels, table_pixels));
+        make_output_folder(o->dir);
         const std::filesystem::path dir(o->dir);
         auto out = [&](const std::string& name) { return (dir / (name + ".png")).string(); };
         const scene::CardArtSize size{o->width, o->height};

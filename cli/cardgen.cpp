@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
+#include "cli/output_paths.h"
 #include "core/error.h"
 #include "scene/iv_write.h"
 
@@ -88,24 +90,27 @@ Run add_cardgen(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "cardgen", "Write a bent playing card with rounded corners as FILE.iv + FILE.csg");
     cmd->add_option("-o,--output", o->output, "The .iv file; the .csg file goes beside it")
-        ->required();
+        ->required()
+        ->check(output_file_validator());
     cmd->add_option("--strips-x", o->card.strips_x, "Cells across the card")
-        ->check(CLI::Range(1, 10000))
+        ->check(integer_in(1, 10000))
         ->capture_default_str();
     cmd->add_option("--strips-y", o->card.strips_y, "Cells along the card")
-        ->check(CLI::Range(1, 10000))
+        ->check(integer_in(1, 10000))
         ->capture_default_str();
     cmd->add_option("--warp", o->card.warp,
                     "Scale of the seed's height field (corners rise 0.25 card widths at 1)")
-        ->check(CLI::Range(-10.0f, 10.0f))
+        ->check(real_in(-10.0, 10.0))
         ->capture_default_str();
     cmd->add_option("--noise", o->card.noise, "Amplitude (cm) of seeded per-vertex noise")
-        ->check(CLI::Range(0.0f, 1.0f))
+        ->check(real_in(0.0, 1.0))
         ->capture_default_str();
-    cmd->add_option("--seed", o->card.seed, "Seed of the noise")->capture_default_str();
+    cmd->add_option("--seed", o->card.seed, "Seed of the noise")
+        ->check(seed_value(32))
+        ->capture_default_str();
     cmd->add_option("--corner-radius", o->card.corner_radius,
                     "Radius (cm) of the rounded corners; 0: square")
-        ->check(CLI::Range(0.0f, 3.15f))
+        ->check(real_in(0.0, 3.15))
         ->capture_default_str();
     cmd->add_option("--face", o->card.face_texture, "Texture of the face (difftex)");
     cmd->add_option("--back", o->card.back_texture, "Texture of the back (difftex)");

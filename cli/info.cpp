@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "scene/builtin.h"
 #include "scene/load.h"
 
@@ -149,7 +150,8 @@ Run add_info(CLI::App& app) {
                         ") or an Open Inventor .iv file");
     cmd->add_option("--csg", o->csg,
                     "The .csg file of the CSG trees (default: the .iv file's name with .csg, "
-                    "when it exists)");
+                    "when it exists)")
+        ->check(non_empty());
     cmd->callback([o] {
         if (!o->csg.empty() && (o->scene.empty() || is_builtin(o->scene)))
             throw CLI::ValidationError("--csg", "applies to an .iv scene file, not to a "

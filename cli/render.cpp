@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
 #include "cli/output_paths.h"
 #include "cli/ranks.h"
 #include "core/error.h"
@@ -26,8 +27,11 @@
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
 #include "core/io/atomic_file.h"
+#include "core/io/memory.h"
+#include "core/render/render_memory.h"
 #include "scene/builtin.h"
 #include "scene/compile.h"
+#include "scene/compile_memory.h"
 #include "scene/load.h"
 #include "simd/width.h"
 
@@ -98,7 +102,7 @@ private:
 
 /// A CLI usage error (exit 2) for settings CLI11 cannot check alone, before any work.
 [[noreturn]] void bad_setting(const std::string& what) {
-    throw CLI::ValidationError("render", what);
+    throw CLI::ValidationError(what);
 }
 
 std::string json_number(double v) {
@@ -202,6 +206,9 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     settings.schlick = o.fresnel == "schlick";
     settings.filter_textures = o.texture_filter == "on";
     settings.aovs = o.aovs;
+    if (o.spp_min > o.spp_max)
+        bad_setting("--spp-min " + std::to_string(o.spp_min) + " exceeds --spp-max " +
+                    std::to_string(o.spp_max));
     try {
         check_adaptive_settings(settings.sampling);
     } catch (const Error& e) {
@@ -231,11 +238,12 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     std::optional<World> world;
     std::string failed; // this rank's error, agreed on by all ranks before any work
     try {
-        if (root && o.outputs.empty()) {
-            std::error_code made;
-            std::filesystem::create_directories("out", made);
-            if (made) throw Error("cannot create the folder 'out': " + made.message());
-        }
+        if (root && o.outputs.empty()) make_output_folder("out");
+        // What the render needs whatever the scene, before the scene costs any time.
+        const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+        if (root)
+            require_memory(render_subject(settings),
+                           render_memory(settings, int(outputs.size()), threads).least);
         if (root && !o.reference.empty()) {
             reference = read_image(o.reference, Encoding::srgb);
             if (reference.width != o.width || reference.height != o.height)
@@ -244,13 +252,23 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
                             std::to_string(reference.height) + ", the render " +
                             std::to_string(o.width) + "x" + std::to_string(o.height));
         }
-        if (!is_file)
-            world.emplace(scene::builtin_scene(name));
-        else if (job && o.broadcast_scene)
-            world.emplace(broadcast_scene(*job, name, warn, compile));
-        else
-            world.emplace(
-                scene::compile_scene(scene::load_scene(name, {}, warn), warn, nullptr, compile));
+        try {
+            if (!is_file)
+                world.emplace(scene::builtin_scene(name));
+            else if (job && o.broadcast_scene)
+                world.emplace(broadcast_scene(*job, name, warn, compile));
+            else {
+                const scene::Description d = scene::load_scene(name, {}, warn);
+                if (root)
+                    require_memory("the scene " + shown(name) + " (" +
+                                       std::to_string(d.triangle_count()) + " triangles)",
+                                   scene::compile_memory(d));
+                world.emplace(scene::compile_scene(d, warn, nullptr, compile));
+            }
+        } catch (const std::bad_alloc&) {
+            throw Error("out of memory while reading and building the scene " + shown(name) + " (" +
+                        format_bytes(available_memory()) + " available)");
+        }
     } catch (const std::exception& e) {
         // Under mpirun every error goes to the agreement below, so that no rank is left waiting.
         if (!job) throw;
@@ -287,14 +305,32 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     };
     std::vector<RankLine> ranks;
     std::string farm_line;
-    const Image image = job ? render_on_ranks(*job, *world, settings, threads, &report, preview,
-                                              progress, ranks, farm_line)
-                            : render(*world, settings, &report, preview, progress);
-    meter.finish();
-    for (const std::string& path : outputs) {
-        write_image(image, path);
-        std::cout << path << "\n";
+    Image image;
+    try {
+        image = job ? render_on_ranks(*job, *world, settings, threads, &report, preview, progress,
+                                      ranks, farm_line)
+                    : render(*world, settings, &report, preview, progress);
+    } catch (const std::bad_alloc&) {
+        meter.finish();
+        throw Error("out of memory while rendering " + render_subject(settings) + " (" +
+                    format_bytes(available_memory()) + " available)");
     }
+    meter.finish();
+    // All outputs or none: a failure part-way removes the files this render wrote.
+    std::vector<std::string> written;
+    const auto write_output = [&](const Image& picture, const std::string& path) {
+        try {
+            write_image(picture, path);
+        } catch (const std::bad_alloc&) {
+            for (const std::string& w : written) std::filesystem::remove(w);
+            throw Error("out of memory while writing " + shown(path));
+        } catch (...) {
+            for (const std::string& w : written) std::filesystem::remove(w);
+            throw;
+        }
+        written.push_back(path);
+    };
+    for (const std::string& path : outputs) write_output(image, path);
     // The spp and cost AOVs also as pictures (log scale), next to the first output.
     for (const Image::Channel& c : image.channels) {
         if (c.name != "spp" && c.name != "cost") continue;
@@ -302,14 +338,21 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
         const std::string path =
             (first.parent_path() / (first.stem().string() + "." + c.name + ".png")).string();
         const float top = *std::max_element(c.values.begin(), c.values.end());
-        write_image(heat_map(c.values, image.width, image.height, 1.0f, std::max(top, 2.0f), true),
-                    path);
-        std::cout << path << "\n";
+        write_output(heat_map(c.values, image.width, image.height, 1.0f, std::max(top, 2.0f), true),
+                     path);
     }
+    for (const std::string& path : written) std::cout << path << "\n";
     if (!o.reference.empty())
         std::printf("reference %s: rmse %.9g, psnr %.4f dB\n", o.reference.c_str(),
                     rmse(image, reference), psnr(image, reference));
-    if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads, ranks);
+    if (!o.stats_json.empty()) {
+        try {
+            write_stats_json(o.stats_json, name, o, report, threads, ranks);
+        } catch (...) {
+            for (const std::string& w : written) std::filesystem::remove(w);
+            throw;
+        }
+    }
     if (!o.quiet) {
         std::string histogram;
         for (std::size_t k = 0; k < report.spp_histogram.size(); ++k)
@@ -354,57 +397,45 @@ Run add_render(CLI::App& app) {
                     "repeatable (default: out/SCENE.png and out/SCENE.exr)")
         ->check(output_path_validator());
     cmd->add_option("-W,--width", o->width, "Image width in pixels")
-        ->check(CLI::Range(1, 16384))
+        ->check(integer_in(1, 16384))
         ->capture_default_str();
     cmd->add_option("-H,--height", o->height, "Image height in pixels")
-        ->check(CLI::Range(1, 16384))
+        ->check(integer_in(1, 16384))
         ->capture_default_str();
-    auto power_of_4 = CLI::Validator(
-        [](std::string& v) -> std::string {
-            const int n = std::stoi(v);
-            for (int p = 1; p <= 1024; p *= 4)
-                if (n == p) return {};
-            return "must be 1, 4, 16, 64, 256 or 1024, got " + v;
-        },
-        "N");
     cmd->add_option("--spp", o->spp,
                     "Stratified sampling: exactly N samples in every pixel (sets --spp-min and "
                     "--spp-max to N)")
-        ->check(power_of_4);
+        ->check(power_of_4(1024));
     cmd->add_option("--spp-min", o->spp_min, "Samples every pixel gets")
-        ->check(power_of_4)
+        ->check(power_of_4(1024))
         ->capture_default_str();
     cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds (adaptive refinement)")
-        ->check(power_of_4)
+        ->check(power_of_4(1024))
         ->capture_default_str();
     cmd->add_option("--contrast", o->contrast,
                     "Split thresholds R,G,B of Mitchell's contrast, each in (0, 1]")
         ->delimiter(',')
         ->expected(3)
+        ->check(real_in(0.0, 1.0, true))
         ->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Seed of the sample positions")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Seed of the sample positions")
+        ->check(seed_value())
+        ->capture_default_str();
     cmd->add_option("--preview", o->preview,
                     "Write the image after every refinement level to FILE, coarse to fine")
         ->check(output_path_validator());
-    cmd->add_option("--stats-json", o->stats_json, "Write time, rays and samples to FILE (JSON)");
+    cmd->add_option("--stats-json", o->stats_json, "Write time, rays and samples to FILE (JSON)")
+        ->check(output_file_validator());
     cmd->add_option("--reference", o->reference,
                     "Print the RMSE and PSNR of the result against this image (same size)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--shadow-samples", o->shadow_samples,
                     "Area lights: first shadow rays per point, on a jittered n x n grid (a square)")
-        ->check(CLI::Validator(
-            [](std::string& v) -> std::string {
-                const int n = std::stoi(v);
-                const int r = int(std::lround(std::sqrt(double(n))));
-                if (n < 1 || n > 1024 || r * r != n)
-                    return "must be a square from 1 to 1024, got " + v;
-                return {};
-            },
-            "SQUARE"))
+        ->check(square_up_to(1024))
         ->capture_default_str();
     cmd->add_option("--shadow-refine", o->shadow_refine,
                     "Area lights: in the penumbra, a grid this many times finer per side (1: off)")
-        ->check(CLI::Range(1, 8))
+        ->check(integer_in(1, 8))
         ->capture_default_str();
     cmd->add_option("--fresnel", o->fresnel,
                     "Transparent surfaces: none (all refracts, as the seed) or schlick (Schlick's "
@@ -418,13 +449,13 @@ Run add_render(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--cutoff", o->cutoff,
                     "No secondary ray whose weight is below this in every channel")
-        ->check(CLI::Range(0.0f, 1.0f))
+        ->check(real_in(0.0, 1.0))
         ->capture_default_str();
     cmd->add_option("--depth", o->depth, "Maximum bounces (mirror or refraction)")
-        ->check(CLI::Range(0, 64))
+        ->check(integer_in(0, 64))
         ->capture_default_str();
     cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024))
+        ->check(integer_in(0, 1024))
         ->capture_default_str();
     cmd->add_option("--aov", o->aovs,
                     "Extra EXR channel: spp, depth, normal, albedo, cost (repeatable; spp and "

@@ -13,10 +13,14 @@
 #include <tbb/global_control.h>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
+#include "cli/output_paths.h"
 #include "cli/ranks.h"
 #include "core/error.h"
 #include "core/image/image_io.h"
+#include "core/io/memory.h"
 #include "core/render/render.h"
+#include "core/render/render_memory.h"
 #include "scene/builtin.h"
 #include "scene/card_textures.h"
 #include "scene/compile.h"
@@ -118,14 +122,14 @@ Run add_export(CLI::App& app) {
     cmd->add_option("scene", o->scene, "A seed scene (pips scenes lists them)")
         ->required()
         ->check(CLI::IsMember(scene::seed_scene_names()));
-    cmd->add_option("dir", o->dir, "Folder to write into (created if missing)")->required();
+    cmd->add_option("dir", o->dir, "Folder to write into (created if missing)")
+        ->required()
+        ->check(output_folder_validator());
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [o] {
         scene::Description d = scene::seed_scene(o->scene, scene::texture_dir());
         const fs::path dir(o->dir);
-        std::error_code ec;
-        fs::create_directories(dir, ec);
-        if (!fs::is_directory(dir)) throw Error(o->dir + ": cannot create the output folder");
+        make_output_folder(o->dir);
         localise_textures(d, dir);
         const fs::path iv = dir / (o->scene + ".iv");
         scene::save_scene(d, iv);
@@ -146,20 +150,25 @@ Run add_animate(CLI::App& app) {
         ->check(CLI::IsMember({std::string("bendcard")}))
         ->capture_default_str();
     cmd->add_option("-o,--output", o->dir, "Folder for the frames (created if missing)")
-        ->required();
+        ->required()
+        ->check(output_folder_validator());
     cmd->add_option("--frames", o->frames, "Frames")
-        ->check(CLI::Range(1, 10000))
+        ->check(integer_in(1, 10000))
         ->capture_default_str();
     cmd->add_option("-W,--width", o->width, "Frame width")
-        ->check(CLI::Range(1, 16384))
+        ->check(integer_in(1, 16384))
         ->capture_default_str();
     cmd->add_option("-H,--height", o->height, "Frame height")
-        ->check(CLI::Range(1, 16384))
+        ->check(integer_in(1, 16384))
         ->capture_default_str();
-    cmd->add_option("--spp-min", o->spp_min, "Samples every pixel gets")->capture_default_str();
-    cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds")->capture_default_str();
+    cmd->add_option("--spp-min", o->spp_min, "Samples every pixel gets")
+        ->check(power_of_4(1024))
+        ->capture_default_str();
+    cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds")
+        ->check(power_of_4(1024))
+        ->capture_default_str();
     cmd->add_option("-j,--threads", o->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024))
+        ->check(integer_in(0, 1024))
         ->capture_default_str();
     cmd->add_flag("--no-video", o->no_video, "Do not make bendcard.mp4 even if ffmpeg is there");
     cmd->add_flag("-q,--quiet", o->quiet, "Print only the files written");
@@ -169,20 +178,28 @@ Run add_animate(CLI::App& app) {
         settings.sampling.height = o->height;
         settings.sampling.spp_min = o->spp_min;
         settings.sampling.spp_max = o->spp_max;
+        if (o->spp_min > o->spp_max)
+            throw CLI::ValidationError("--spp-min", std::to_string(o->spp_min) +
+                                                        " exceeds --spp-max " +
+                                                        std::to_string(o->spp_max));
         try {
             check_adaptive_settings(settings.sampling);
         } catch (const Error& e) {
             throw CLI::ValidationError("animate", e.what());
         }
+        require_memory("each frame, " + render_subject(settings) + ",",
+                       render_memory(settings, 1, o->threads > 0 ? o->threads : 2).least);
         const fs::path dir(o->dir);
         // Under mpirun: frames on demand (core/mpi/frame_farm.h); rank 0 writes them all.
         const std::shared_ptr<JobHandle> job = start_job();
         const bool root = !job || job_rank(*job) == 0;
         std::string failed;
         if (root) {
-            std::error_code ec;
-            fs::create_directories(dir, ec);
-            if (!fs::is_directory(dir)) failed = o->dir + ": cannot create the output folder";
+            try {
+                make_output_folder(o->dir);
+            } catch (const Error& e) {
+                failed = e.what();
+            }
         }
         if (!job && !failed.empty()) throw Error(failed);
         if (job) { // every rank learns of rank 0's failure before the frames start

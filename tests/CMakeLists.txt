@@ -4,7 +4,7 @@ list(FILTER PIPS_TEST_SOURCES EXCLUDE REGEX "/tests/fuzz/")
 # The MPI tests run under mpirun, as their own executable (below).
 list(FILTER PIPS_TEST_SOURCES EXCLUDE REGEX "/tests/mpi/")
 add_executable(pips_tests ${PIPS_TEST_SOURCES})
-target_link_libraries(pips_tests PRIVATE pips_scene Catch2::Catch2)
+target_link_libraries(pips_tests PRIVATE pips_scene pips_cli Catch2::Catch2)
 # Tests that run the pips executable or read fixtures find them through these.
 target_compile_definitions(pips_tests PRIVATE
   PIPS_EXE="$<TARGET_FILE:pips>"

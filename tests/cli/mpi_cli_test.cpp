@@ -166,14 +166,16 @@ TEST_CASE("mpirun pips render: ranks with different settings stop before any wor
 
 TEST_CASE("mpirun pips animate: an output folder rank 0 cannot make stops every rank",
           "[cli][mpi]") {
-    // /proc takes no new folders; the other ranks must not wait for frames that never come.
+    // /proc takes no new folders: rank 0 says so while reading its arguments (a bad argument,
+    // exit 2, before it joins the job), and the launcher ends the ranks that wait for it, rather
+    // than leaving them waiting for frames that never come.
     const Result r = run(mpirun(2) + pips_exe() +
                          " animate --frames 2 -W 32 -H 24 --no-video -o /proc/pips-frames");
-    CHECK(r.code == 1);
+    CHECK(r.code == 2);
     const std::vector<std::string> errors = pips_errors(r.err);
     INFO(r.err);
     REQUIRE(errors.size() == 1);
-    CHECK(errors[0].find("cannot create the output folder") != std::string::npos);
+    CHECK(errors[0].find("pips: --output: cannot write into '/proc'") == 0);
 }
 
 TEST_CASE("mpirun pips render: a rank that dies ends the job, and no image is written",
