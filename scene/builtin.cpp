@@ -100,6 +100,9 @@ World builtin_scene(const std::string& name, bvh::BuildReport* report) {
     const auto& seeds = seed_scene_names();
     if (std::find(seeds.begin(), seeds.end(), name) != seeds.end())
         return compile_scene(seed_scene(name, texture_dir()), {}, report);
+    if (name == "bendcard")
+        throw Error("'bendcard' is an animation of " + std::to_string(kBendcardFrames) +
+                    " frames, not a still: pips animate bendcard -o DIR renders its frames");
     std::string known;
     for (const std::string& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;
     throw Error("unknown scene '" + name + "' (built-in scenes: " + known + ")");
