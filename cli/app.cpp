@@ -5,6 +5,7 @@
 #include <new>
 #include <string>
 
+#include "cli/numbers.h"
 #include "core/error.h"
 
 namespace pips::cli {
@@ -32,6 +33,29 @@ std::unique_ptr<CommandLine> make_command_line() {
 
 int run_command_line(CommandLine& cl, int argc, char** argv) {
     CLI::App& app = cl.app;
+    // A first word that names no subcommand: CLI11 would say only that one is required, or
+    // print the general help for "pips WORD --help" and exit 0.
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+        known |= argc > 1 && sub->check_name(argv[1]);
+    }
+    if (argc > 1 && argv[1][0] == '-') {
+        const std::string first = std::string(argv[1]).substr(0, std::string(argv[1]).find('='));
+        bool option = false;
+        for (const CLI::Option* opt : app.get_options()) option |= opt->check_name(first);
+        if (!option) {
+            std::cerr << "pips: unknown option " << shown(argv[1])
+                      << " before the subcommand (see pips --help)\n";
+            return 2;
+        }
+    }
+    if (argc > 1 && argv[1][0] != '-' && !known) {
+        std::cerr << "pips: unknown subcommand " << shown(argv[1]) << " (subcommands: " << names
+                  << ")\n";
+        return 2;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -347,3 +347,22 @@ TEST_CASE("fuzzed command line: pips export", "[cli][fuzz]") {
 TEST_CASE("fuzzed command line: pips animate", "[cli][fuzz]") {
     fuzz_subcommand("animate");
 }
+
+TEST_CASE("fuzzed command line: pips itself", "[cli][fuzz]") {
+    const fs::path dir = test::scratch_dir("cli_fuzz/top");
+    std::vector<std::vector<std::string>> cases = {
+        {}, {"--no-such-option"}, {"frobnicate", "--help"}};
+    for (const auto& [what, v] : bad_values()) cases.push_back({v});
+    for (const std::vector<std::string>& args : cases) {
+        const Outcome r = run_exact(dir, args);
+        const std::string word = args.empty() ? std::string() : args.front();
+        INFO("pips " << cli::shown(word) << ": " << cli::shown(r.err));
+        REQUIRE_FALSE(r.timed_out);
+        CHECK(r.code == 2);
+        CHECK(test::line_count(r.err) == 1);
+        if (!word.empty())
+            CHECK((r.err.find(word) != std::string::npos ||
+                   r.err.find(cli::shown(word).substr(0, 30)) != std::string::npos));
+    }
+    CHECK(files_under(dir).empty());
+}
