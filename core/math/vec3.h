@@ -18,6 +18,17 @@ inline float power_of_two_below(float x) {
     return std::ldexp(1.0f, std::clamp(std::ilogb(x), -126, 126));
 }
 
+/// Per lane, the power of two 2^e with m in [2^e, 2^(e+1)) for a positive normal m, e clamped to
+/// [-126, 126] so that its reciprocal, also returned, is a normal float too (0 gives 2^-126, inf
+/// and NaN 2^126). m must have its sign bit clear (a max of abs values). Scaling by either is
+/// exact: the packet form of power_of_two_below, for kernels that rescale one ray at a time.
+template <int K>
+inline void power_of_two_units(const vfloat<K>& m, vfloat<K>& unit, vfloat<K>& inv) {
+    const vint<K> e = min(max(float_as_int(m) >> 23, vint<K>(1)), vint<K>(253));
+    unit = int_as_float(e << 23);
+    inv = int_as_float((vint<K>(254) - e) << 23);
+}
+
 /// v / |v| for a v of any finite magnitude: v is first scaled by a power of two that brings its
 /// largest component near 1, so |v|^2 neither overflows (components above about 1.8e19) nor
 /// underflows (below about 1e-19). For every other v the result is normalize(v), bit for bit.
