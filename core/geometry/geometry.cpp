@@ -29,9 +29,11 @@ constexpr int kLeafLanes = 8;
 /// pbrt-v4's conservative slab factor 1 + 2 gamma(3): the box test rounds (lo - org) * rdir
 /// twice, and tfar is widened by that bound so a ray never misses a box it touches.
 constexpr float kSlabRobust = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
-/// Directions smaller than this are replaced by it (keeping the sign) before 1 / d, so slab
-/// distances are finite and (lo - org) * rdir is never 0 * inf.
-constexpr float kMinDirection = 1e-30f;
+/// Directions smaller than this are replaced by it (keeping the sign) before 1 / d, so that
+/// (lo - org) * rdir is never 0 * inf (a slab distance may overflow to inf, with the sign that
+/// keeps the box test right). The smallest normal float, not 1e-30: shadow rays in a scene
+/// 1e-30 across have components of 1e-31, which a larger floor bent enough to miss boxes.
+constexpr float kMinDirection = 0x1p-126f;
 
 struct ShapeData {
     Affine world_to_object;

@@ -109,9 +109,13 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
     const F zero(0.0f);
     // Edge functions beyond 2^64 (vertices more than about 4e9 from the origin of the ray) may
     // have overflowed, or t_scaled below may: those lanes are recomputed in double too, as are
-    // those whose products underflowed to 0 (vertices within about 1e-20).
+    // those whose products underflowed to 0 (vertices within about 1e-20), and those below
+    // 2^-64, whose t_scaled (an edge function times a vertex distance, 1e-36 at a scene 1e-18
+    // across) underflows to 0 or loses its bits in subnormals; the double path brings them near
+    // 1. One more compare on the common path.
     const F big = max(abs(u), max(abs(v), abs(w)));
-    const vbool<K> on_edge = (u == zero) | (v == zero) | (w == zero) | !(big <= F(kEdgeLimit));
+    const vbool<K> on_edge = (u == zero) | (v == zero) | (w == zero) | !(big <= F(kEdgeLimit)) |
+                             !(big >= F(1.0f / kEdgeLimit));
     if (any(on_edge & active)) {
         alignas(64) float lu[K], lv[K], lw[K];
         alignas(64) float lax[K], lay[K], lbx[K], lby[K], lcx[K], lcy[K];
