@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/math/ray.h"
+#include "core/math/vec3.h"
 
 namespace pips {
 
@@ -19,7 +20,9 @@ struct Camera {
                           float height_angle) {
         Camera c;
         c.position = eye;
-        c.forward = normalize(target - eye);
+        // Scaled first: |target - eye|^2 overflows for a camera 1e20 or more from its target
+        // and underflows for one 1e-20 or less from it (the same bits otherwise).
+        c.forward = normalize_scaled<1>(target - eye);
         c.right = normalize(cross(c.forward, up_hint));
         c.up = cross(c.right, c.forward);
         c.height_angle = height_angle;

@@ -326,7 +326,9 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
                 }
                 const Ray to_light = shadow_ray(light, origin);
                 if (dot(nrm, to_light.dir) <= 0.0f) continue;
-                const Vec3 l = normalize(to_light.dir);
+                // Scaled first: |to_light|^2 overflows for a light 1e20 away, underflows 1e-20
+                // away.
+                const Vec3 l = normalize_scaled<1>(to_light.dir);
                 const Vec3 arriving = light_arriving(light, l);
                 if (max_component(arriving) <= 0.0f) continue;
                 const Vec3 seen = phong(m, nrm, l, view, arriving);
