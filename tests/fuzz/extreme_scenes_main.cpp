@@ -21,12 +21,6 @@ int main(int argc, char** argv) {
                  : std::filesystem::temp_directory_path() / "pips_extreme_scenes";
     int failures = 0;
     for (const test::ExtremeScene& s : test::extreme_scenes(scratch)) {
-        if (!s.known_issue.empty()) {
-            // Found and not fixed yet (its NaN normals are undefined behaviour in the offset's
-            // float-to-int conversion, which would end the run): listed, not run.
-            std::printf("skip %s: known issue: %s\n", s.name.c_str(), s.known_issue.c_str());
-            continue;
-        }
         const auto start = std::chrono::steady_clock::now();
         try {
             const World world = scene::compile_scene(s.description);

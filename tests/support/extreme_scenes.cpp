@@ -138,7 +138,8 @@ void set_camera(Description& d, const Vec3& eye, const Vec3& at, const Vec3& up_
                 float height_angle = 0.785398f) {
     scene::Camera c;
     c.position = eye;
-    c.forward = normalize(at - eye);
+    // As Camera::look_at: at - eye of 1e29 or 1e-31 has a square that float cannot hold.
+    c.forward = normalize_scaled<1>(at - eye);
     const Vec3 right = normalize(cross(c.forward, up_hint));
     c.up = cross(right, c.forward);
     c.height_angle = height_angle;
@@ -294,9 +295,30 @@ ExtremeScene sphere_huge_around() {
     add_sphere(d, {0, 0, 0}, 1.0f, add_material(d, {0.8f, 0.2f, 0.1f}));
     add_point_light(d, {3, 4, 5});
     set_camera(d, {0, 0, 5}, {0, 0, 0});
+    // Mirror rays bouncing back from the big sphere see the small one from 1e30 away, where
+    // its |f|^2 overflowed (NaN normals, before the per-ray rescaling of the sphere test).
     s.min_lit_fraction = 0.99f; // every ray ends on the inside of the big sphere
-    s.known_issue = "mirror rays bouncing inside the sphere (depth 4 and more) reach a shading "
-                    "normal that is NaN: the small sphere's |f|^2 overflows seen from 1e30 away";
+    return s;
+}
+
+ExtremeScene cylinders_extreme() {
+    ExtremeScene s{"cylinders_1e30_1e-30",
+                   "the camera inside a cylinder of radius and height 1e30, with a cylinder of "
+                   "radius 1e-30, one of radius 1 and a light inside"};
+    Description& d = s.description;
+    const std::uint32_t huge = add_shape(d, ShapeKind::cylinder, Affine::translate({0, 0, 0}),
+                                         add_material(d, {0.5f, 0.6f, 0.7f}));
+    d.shapes[huge].radius = 1e30f, d.shapes[huge].height = 1e30f;
+    const std::uint32_t red = add_material(d, {0.8f, 0.2f, 0.1f});
+    // A thread 1e-30 thick and 3 long across the view: its r^2 underflows float.
+    const std::uint32_t thin =
+        add_shape(d, ShapeKind::cylinder, Affine::translate({0.5f, 0, 0}), red);
+    d.shapes[thin].radius = 1e-30f, d.shapes[thin].height = 3.0f;
+    const std::uint32_t one = add_shape(d, ShapeKind::cylinder, Affine::translate({-1, 0, 0}), red);
+    d.shapes[one].radius = 1.0f, d.shapes[one].height = 2.0f;
+    add_point_light(d, {3, 4, 5});
+    set_camera(d, {0, 0.5f, 5}, {0, 0, 0});
+    s.min_lit_fraction = 0.99f; // every ray ends on the inside of the big cylinder at the latest
     return s;
 }
 
@@ -312,40 +334,17 @@ ExtremeScene sphere_huge_ground() {
     return s;
 }
 
-/// Spheres, cubes and triangles of size `unit` about `origin`, the camera and light framing
-/// them at the same scale.
-ExtremeScene scaled_scene(std::string name, std::string what, const Vec3& origin, float unit) {
-    ExtremeScene s{std::move(name), std::move(what)};
-    Description& d = s.description;
-    const std::uint32_t grey = add_material(d, {0.7f, 0.7f, 0.7f});
-    const std::uint32_t red = add_material(d, {0.8f, 0.2f, 0.1f});
-    const auto at = [&](float x, float y, float z) { return origin + Vec3{x, y, z} * unit; };
-    add_mesh(d, {at(-4, -1, -4), at(-4, -1, 4), at(4, -1, 4), at(4, -1, -4)},
-             {{0, 1, 2}, {0, 2, 3}}, grey);
-    add_sphere(d, at(-1, 0, 0), unit, red);
-    add_box(d, at(1.2f, 0, 0), Vec3{1.5f, 1.5f, 1.5f} * unit, red);
-    add_point_light(d, at(2, 4, 3));
-    set_camera(d, at(0, 1, 5), at(0, 0, 0));
-    return s;
-}
-
 ExtremeScene far_coordinates() {
-    ExtremeScene s = scaled_scene("coordinates_1e30",
-                                  "a floor, a sphere and a cube of size 1e29 around (1e30, 1e30, "
-                                  "1e30), camera and light at that scale",
-                                  {1e30f, 1e30f, 1e30f}, 1e29f);
+    ExtremeScene s = scaled_coordinates(97);
+    s.name = "coordinates_1e30";
     s.min_lit_fraction = 0.5f;
-    s.known_issue = "finite but black: nothing is hit at this scale (BVH or camera rays)";
     return s;
 }
 
 ExtremeScene tiny_coordinates() {
-    ExtremeScene s = scaled_scene("coordinates_1e-30",
-                                  "a floor, a sphere and a cube of size 1e-31 around (1e-30, "
-                                  "1e-30, 1e-30), camera and light at that scale",
-                                  {1e-30f, 1e-30f, 1e-30f}, 1e-31f);
+    ExtremeScene s = scaled_coordinates(-103);
+    s.name = "coordinates_1e-30";
     s.min_lit_fraction = 0.5f;
-    s.known_issue = "finite but black: nothing is hit at this scale (BVH or camera rays)";
     return s;
 }
 
@@ -575,6 +574,27 @@ ExtremeScene camera_in_csg() {
 
 } // namespace
 
+ExtremeScene scaled_coordinates(int exponent) {
+    const float scale = std::ldexp(1.0f, exponent);
+    ExtremeScene s{"coordinates_2^" + std::to_string(exponent),
+                   "a floor, a sphere and a cube of size 2^" + std::to_string(exponent) +
+                       " around 10 times that on each axis, camera and light at that scale"};
+    Description& d = s.description;
+    const std::uint32_t grey = add_material(d, {0.7f, 0.7f, 0.7f});
+    const std::uint32_t red = add_material(d, {0.8f, 0.2f, 0.1f});
+    // Every coordinate and size a small integer (or half one) times the scale: exact, so the
+    // scene is the scale-1 one to the bit, only its exponents moved.
+    const auto at = [&](float x, float y, float z) { return Vec3{x + 10, y + 10, z + 10} * scale; };
+    add_mesh(d, {at(-4, -1, -4), at(-4, -1, 4), at(4, -1, 4), at(4, -1, -4)},
+             {{0, 1, 2}, {0, 2, 3}}, grey);
+    add_sphere(d, at(-1, 0, 0), scale, red);
+    add_box(d, at(1.25f, 0, 0), Vec3{1.5f, 1.5f, 1.5f} * scale, red);
+    // A point light has no falloff in pips: the scaled scene is lit as the scale-1 one.
+    add_point_light(d, at(2, 4, 3));
+    set_camera(d, at(0, 1, 5), at(0, 0, 0));
+    return s;
+}
+
 std::vector<ExtremeScene> extreme_scenes(const std::filesystem::path& scratch) {
     std::vector<ExtremeScene> out;
     out.push_back(degenerate_triangles());
@@ -583,6 +603,7 @@ std::vector<ExtremeScene> extreme_scenes(const std::filesystem::path& scratch) {
     out.push_back(zero_size_shapes());
     out.push_back(sphere_huge_around());
     out.push_back(sphere_huge_ground());
+    out.push_back(cylinders_extreme());
     out.push_back(far_coordinates());
     out.push_back(tiny_coordinates());
     out.push_back(csg_coincident());

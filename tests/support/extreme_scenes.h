@@ -23,14 +23,18 @@ struct ExtremeScene {
     /// 32x24 render: 0 when the case makes no promise beyond finite pixels (say why where the
     /// scene is built).
     float min_lit_fraction = 0.0f;
-    /// Non-empty for a case the renderer does not get right yet (a bug found and not fixed):
-    /// what goes wrong. Such cases are run by a test that may fail, and reported, not hidden.
-    std::string known_issue;
 };
 
 /// Every extreme scene, in a fixed order. Scenes with texture maps read a small image that is
 /// written into `scratch` (created if missing) the first time.
 std::vector<ExtremeScene> extreme_scenes(const std::filesystem::path& scratch);
+
+/// The scene of "coordinates_1e30" and "coordinates_1e-30" with every coordinate and size
+/// multiplied by 2^exponent (97 and -103 for those two; 0 for the ordinary scene they are): a
+/// floor, a sphere and a cube of size 2^exponent about 10 * 2^exponent on each axis, the camera
+/// and a point light at that scale. Scaling by a power of two is exact, so the renders at every
+/// exponent should match the one at 0.
+ExtremeScene scaled_coordinates(int exponent);
 
 /// The fraction of pixels of an RGB buffer (3 floats a pixel) with some channel above 0.
 float lit_fraction(const std::vector<float>& rgb);

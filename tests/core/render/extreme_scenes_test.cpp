@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/render/render.h"
 #include "scene/compile.h"
@@ -52,22 +53,46 @@ void check_scene(const test::ExtremeScene& s) {
 
 TEST_CASE("extreme scenes render with every pixel finite", "[render][extreme]") {
     const auto scenes = test::extreme_scenes(std::string(PIPS_TEST_TMP) + "/extreme");
-    REQUIRE(scenes.size() >= 21);
-    for (const test::ExtremeScene& s : scenes)
-        if (s.known_issue.empty()) SECTION(s.name) {
-                check_scene(s);
-            }
+    REQUIRE(scenes.size() >= 22);
+    for (const test::ExtremeScene& s : scenes) SECTION(s.name) {
+            check_scene(s);
+        }
 }
 
-// The cases found wrong and not fixed yet (ExtremeScene::known_issue): run, so that a fix shows,
-// but allowed to fail until then.
-TEST_CASE("extreme scenes with known issues", "[render][extreme][!mayfail]") {
-    const auto scenes = test::extreme_scenes(std::string(PIPS_TEST_TMP) + "/extreme");
-    for (const test::ExtremeScene& s : scenes)
-        if (!s.known_issue.empty()) SECTION(s.name) {
-                INFO("known issue: " << s.known_issue);
-                check_scene(s);
-            }
+// A scene scaled by a power of two is the same scene to the bit: rendered at 2^97 (about 1e30)
+// and at 2^-103 (about 1e-30) it must look as at scale 1 (its point light has no falloff).
+// Upward the image matches to float rounding: what differs are the sphere's normals, taken
+// from the foot of the perpendicular in the test's rescaled branch. Downward the offset of
+// spawned rays near the origin, a fixed 2^-16 at scale 1 and capped at 2^-11 of the ray's
+// magnitude for a tiny scene (core/math/offset.h), moves shadow-ray origins by up to 1% of
+// the scene's unit: measured RMSE 0.0047, largest difference 0.049 on a 0..1 scale.
+TEST_CASE("coordinates scaled by 2^97 and 2^-103 render as at scale 1", "[render][extreme]") {
+    RenderSettings settings = extreme_settings();
+    settings.aovs.clear();
+    const Image unit =
+        render(scene::compile_scene(test::scaled_coordinates(0).description), settings);
+    test::require_finite(unit);
+    REQUIRE(test::lit_fraction(unit.rgb) > 0.5f);
+    const auto check = [&](int exponent, double max_rmse, double max_difference) {
+        INFO("scale 2^" << exponent);
+        const Image image =
+            render(scene::compile_scene(test::scaled_coordinates(exponent).description), settings);
+        test::require_finite(image);
+        REQUIRE(image.rgb.size() == unit.rgb.size());
+        double squares = 0, largest = 0;
+        for (std::size_t i = 0; i < image.rgb.size(); ++i) {
+            const double d = double(image.rgb[i]) - double(unit.rgb[i]);
+            squares += d * d;
+            largest = std::max(largest, std::fabs(d));
+        }
+        const double error = std::sqrt(squares / double(image.rgb.size()));
+        INFO("RMSE " << error << ", largest difference " << largest);
+        CHECK(error <= max_rmse);
+        CHECK(largest <= max_difference);
+    };
+    check(20, 0.0, 0.0); // nothing extreme: every bit the same
+    check(97, 1e-6, 1e-5);
+    check(-103, 0.01, 0.1);
 }
 
 TEST_CASE("the 1000 lights add up to more than any one of them", "[render][extreme]") {
