@@ -61,17 +61,20 @@ inline ShapeSpan<K> intersect_cylinder(const RayK<K>& ray, float radius, float h
     // the lanes whose |o|^2 or |d|^2 left the range they are trusted in, in units near
     // max(r, |o|) and near |d| per ray. Rays along the axis (a = 0) take that branch too: the
     // rescaled test gives them the same answer. Three compares and the branch on the common path.
-    const float unit = power_of_two_below(radius);
+    float unit, inv;
+    power_of_two_below(radius, unit, inv);
     F a, oo, c;
-    QuadraticRoots<K> side = detail::cylinder_side<K>(ox * F(1.0f / unit), oz * F(1.0f / unit), dx,
-                                                      dz, F(radius / unit), a, oo, c);
+    QuadraticRoots<K> side =
+        detail::cylinder_side<K>(ox * F(inv), oz * F(inv), dx, dz, F(radius * inv), a, oo, c);
     side.t0 = side.t0 * F(unit);
     side.t1 = side.t1 * F(unit);
     const vbool<K> trusted = (oo <= F(kSquareHigh)) & (a <= F(kSquareHigh)) & (a >= F(kSquareLow));
-    const vbool<K> rescale = !trusted;
     F far_normals[4];
-    const bool far = any(rescale);
+    // all() rather than any(!trusted): a mask's negation costs several instructions on AVX2.
+    const bool far = !all(trusted);
+    vbool<K> rescale = trusted; // read only where far
     if (far) {
+        rescale = !trusted;
         const F rad(radius);
         F o_unit, o_inv, d_unit, d_inv;
         power_of_two_units<K>(max(rad, max(abs(ox), abs(oz))), o_unit, o_inv);

@@ -66,10 +66,11 @@ inline ShapeSpan<K> intersect_sphere(const RayK<K>& ray, const Vec3& centre, flo
     // Solved in units of a power of two near the radius (t scaled back): the same numbers bit
     // for bit for ordinary spheres, and no overflow of r^2 for a radius of 1e30, nor underflow
     // for one of 1e-30.
-    const float unit = power_of_two_below(radius);
+    float unit, inv;
+    power_of_two_below(radius, unit, inv);
     const Vec3v<K> f0 = ray.org - Vec3v<K>(centre);
     F a, ff;
-    ShapeSpan<K> s = detail::sphere_span<K>(f0 * F(1.0f / unit), ray.dir, F(radius / unit), a, ff);
+    ShapeSpan<K> s = detail::sphere_span<K>(f0 * F(inv), ray.dir, F(radius * inv), a, ff);
     s.t0 = s.t0 * F(unit);
     s.t1 = s.t1 * F(unit);
     // Rays far from the sphere for its size (a small sphere seen from 1e30 away: |f|^2
@@ -79,8 +80,9 @@ inline ShapeSpan<K> intersect_sphere(const RayK<K>& ray, const Vec3& centre, flo
     // only changes where the first solution had overflowed or underflowed. The common path pays
     // three compares and the branch.
     const vbool<K> trusted = (ff <= F(kSquareHigh)) & (a <= F(kSquareHigh)) & (a >= F(kSquareLow));
-    const vbool<K> rescale = !trusted;
-    if (any(rescale)) {
+    // all() rather than any(!trusted): a mask's negation costs several instructions on AVX2.
+    if (!all(trusted)) {
+        const vbool<K> rescale = !trusted;
         const F rad(radius);
         F f_unit, f_inv, d_unit, d_inv;
         power_of_two_units<K>(max(rad, max(abs(f0.x), max(abs(f0.y), abs(f0.z)))), f_unit, f_inv);

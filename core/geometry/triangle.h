@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/math/ray.h"
 #include "simd/simd.h"
@@ -87,6 +88,48 @@ struct TriangleHit {
     vfloat<K> t, u, v; ///< distance and barycentrics of v1 (u) and v2 (v)
 };
 
+namespace detail {
+
+template <int K>
+struct EdgeFunctions {
+    vfloat<K> u, v, w;
+};
+
+/// The edge functions of the sheared vertices, as watertight_hit forms them in float; the lanes
+/// whose bit is set in `redo` recomputed in double and, out of float's comfortable range, brought
+/// near 1 by a power of two (only their signs and ratios matter: t and the barycentrics are
+/// quotients of linear forms in them). A lane's result does not depend on the others, so the
+/// scalar test stays its oracle. Out of line and from the inputs alone: the rarely taken path
+/// costs the test around it neither registers nor stores.
+template <int K>
+[[gnu::noinline]] EdgeFunctions<K> edges_in_double(const Vec3v<K>& a, const Vec3v<K>& b,
+                                                   const Vec3v<K>& c, const vfloat<K>& sx,
+                                                   const vfloat<K>& sy, std::uint32_t redo) {
+    using F = vfloat<K>;
+    const F ax = fma(-sx, a.z, a.x), ay = fma(-sy, a.z, a.y);
+    const F bx = fma(-sx, b.z, b.x), by = fma(-sy, b.z, b.y);
+    const F cx = fma(-sx, c.z, c.x), cy = fma(-sy, c.z, c.y);
+    alignas(64) float lu[K], lv[K], lw[K];
+    alignas(64) float lax[K], lay[K], lbx[K], lby[K], lcx[K], lcy[K];
+    store(lu, cx * by - cy * bx), store(lv, ax * cy - ay * cx), store(lw, bx * ay - by * ax);
+    store(lax, ax), store(lay, ay), store(lbx, bx), store(lby, by), store(lcx, cx), store(lcy, cy);
+    for (int l = 0; l < K; ++l) {
+        if (!(redo >> l & 1u)) continue;
+        double du = double(lcx[l]) * lby[l] - double(lcy[l]) * lbx[l];
+        double dv = double(lax[l]) * lcy[l] - double(lay[l]) * lcx[l];
+        double dw = double(lbx[l]) * lay[l] - double(lby[l]) * lax[l];
+        const double m = std::fmax(std::fabs(du), std::fmax(std::fabs(dv), std::fabs(dw)));
+        if (m > 0 && std::isfinite(m) && (m > kEdgeLimit || m < 1.0 / kEdgeLimit)) {
+            const int e = std::ilogb(m);
+            du = std::ldexp(du, -e), dv = std::ldexp(dv, -e), dw = std::ldexp(dw, -e);
+        }
+        lu[l] = float(du), lv[l] = float(dv), lw[l] = float(dw);
+    }
+    return {load<K>(lu), load<K>(lv), load<K>(lw)};
+}
+
+} // namespace detail
+
 /// The heart of the watertight test of Woop, Benthin and Wald, "Watertight Ray/Triangle
 /// Intersection", JCGT 2(1) 2013, on K (ray, triangle) pairs: a, b, c are the vertices relative
 /// to the ray origin, already permuted to (kx, ky, kz). In the ray's sheared space the edge
@@ -112,42 +155,33 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
     // those whose products underflowed to 0 (vertices within about 1e-20), and those below
     // 2^-64, whose t_scaled (an edge function times a vertex distance, 1e-36 at a scene 1e-18
     // across) underflows to 0 or loses its bits in subnormals; the double path brings them near
-    // 1. One more compare on the common path.
-    const F big = max(abs(u), max(abs(v), abs(w)));
-    const vbool<K> on_edge = (u == zero) | (v == zero) | (w == zero) | !(big <= F(kEdgeLimit)) |
-                             !(big >= F(1.0f / kEdgeLimit));
-    if (any(on_edge & active)) {
-        alignas(64) float lu[K], lv[K], lw[K];
-        alignas(64) float lax[K], lay[K], lbx[K], lby[K], lcx[K], lcy[K];
-        store(lu, u), store(lv, v), store(lw, w);
-        store(lax, ax), store(lay, ay), store(lbx, bx), store(lby, by), store(lcx, cx),
-            store(lcy, cy);
-        for (int l = 0; l < K; ++l) {
-            double du = double(lcx[l]) * lby[l] - double(lcy[l]) * lbx[l];
-            double dv = double(lax[l]) * lcy[l] - double(lay[l]) * lcx[l];
-            double dw = double(lbx[l]) * lay[l] - double(lby[l]) * lax[l];
-            // Only their signs and ratios matter (t and the barycentrics are quotients of
-            // linear forms in them): out of float's comfortable range they are brought near 1
-            // by a power of two, which keeps both.
-            const double m = std::fmax(std::fabs(du), std::fmax(std::fabs(dv), std::fabs(dw)));
-            if (m > 0 && std::isfinite(m) && (m > kEdgeLimit || m < 1.0 / kEdgeLimit)) {
-                const int e = std::ilogb(m);
-                du = std::ldexp(du, -e), dv = std::ldexp(dv, -e), dw = std::ldexp(dw, -e);
-            }
-            lu[l] = float(du), lv[l] = float(dv), lw[l] = float(dw);
-        }
-        u = load<K>(lu), v = load<K>(lv), w = load<K>(lw);
+    // 1. The range is tested on det = u + v + w: where the signs agree (the only lanes that can
+    // hit) |det| is |u| + |v| + |w|, and an inf or NaN edge function makes det inf or NaN, so
+    // the sign test below never reads one. It is tested positively, against the live lanes'
+    // bits, since NaN fails every compare. On the common path: an abs, two compares and a
+    // movemask.
+    F det = u + v + w;
+    const F adet_float = abs(det);
+    const vbool<K> in_range = (adet_float <= F(kEdgeLimit)) & (adet_float >= F(1.0f / kEdgeLimit));
+    const std::uint32_t live = movemask(active);
+    const std::uint32_t redo =
+        (movemask((u == zero) | (v == zero) | (w == zero)) | ~movemask(in_range)) & live;
+    if (redo) {
+        const detail::EdgeFunctions<K> e = detail::edges_in_double<K>(a, b, c, sx, sy, redo);
+        u = e.u, v = e.v, w = e.w;
+        det = u + v + w;
     }
 
-    const vbool<K> some_negative = (u < zero) | (v < zero) | (w < zero);
-    const vbool<K> some_positive = (u > zero) | (v > zero) | (w > zero);
-    const F det = u + v + w;
+    // Inside: no two edge functions of opposite signs. Said positively (all >= 0 or all <= 0)
+    // rather than as !(some < 0 & some > 0): a mask's negation costs several instructions on
+    // AVX2, and a NaN edge function now fails the test instead of passing as if it were 0.
+    const vbool<K> inside =
+        ((u >= zero) & (v >= zero) & (w >= zero)) | ((u <= zero) & (v <= zero) & (w <= zero));
     const F t_scaled = fma(u, sz * a.z, fma(v, sz * b.z, w * (sz * c.z)));
     // Compare t against the interval without dividing: t = t_scaled / det, det of either sign.
     const F sign = copysign(F(1.0f), det);
     const F ts = t_scaled * sign, adet = abs(det);
-    const vbool<K> hit = active & !(some_negative & some_positive) & (adet > zero) &
-                         (ts > tmin * adet) & (ts <= tmax * adet);
+    const vbool<K> hit = active & inside & (adet > zero) & (ts > tmin * adet) & (ts <= tmax * adet);
     // Most tests miss: the division is paid only when some lane hits (miss lanes' t, u, v are
     // unspecified).
     if (none(hit)) return {hit, zero, zero, zero};

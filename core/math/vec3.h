@@ -2,7 +2,10 @@
 // Vec3 (the scalar Vec3v<1> of simd/) and the scalar helpers geometry and shading need.
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "simd/vec3v.h"
 
@@ -13,9 +16,19 @@ namespace pips {
 /// Multiplying by a power of two is exact, so a computation done in units of it rounds exactly
 /// as the unscaled one wherever that one neither overflows nor underflows: scaling changes only
 /// the extreme cases, and changes them from inf or 0 to the right answer.
+/// Read off the exponent bits, not through ilogb and ldexp: kernels call it once per test.
 inline float power_of_two_below(float x) {
-    if (!(x > 0.0f) || !std::isfinite(x)) return 1.0f;
-    return std::ldexp(1.0f, std::clamp(std::ilogb(x), -126, 126));
+    if (!(x > 0.0f) || !(x <= std::numeric_limits<float>::max())) return 1.0f;
+    // The biased exponent, 1 .. 253 (2^-126 .. 2^126); a subnormal x (exponent bits 0) gives 1.
+    const std::uint32_t e = std::clamp(std::bit_cast<std::uint32_t>(x) >> 23, 1u, 253u);
+    return std::bit_cast<float>(e << 23);
+}
+
+/// power_of_two_below(x) and its reciprocal, both from the exponent bits (no division: kernels
+/// call this once per test).
+inline void power_of_two_below(float x, float& unit, float& inv) {
+    unit = power_of_two_below(x);
+    inv = std::bit_cast<float>((254u << 23) - std::bit_cast<std::uint32_t>(unit));
 }
 
 /// Per lane, the power of two 2^e with m in [2^e, 2^(e+1)) for a positive normal m, e clamped to
@@ -29,12 +42,19 @@ inline void power_of_two_units(const vfloat<K>& m, vfloat<K>& unit, vfloat<K>& i
     inv = int_as_float((vint<K>(254) - e) << 23);
 }
 
+/// |v|^2 between these has neither overflowed nor lost bits to underflow (2^-100, 2^100).
+inline constexpr float kNormalizeLow = 0x1p-100f;
+inline constexpr float kNormalizeHigh = 0x1p100f;
+
 /// v / |v| for a v of any finite magnitude: v is first scaled by a power of two that brings its
 /// largest component near 1, so |v|^2 neither overflows (components above about 1.8e19) nor
 /// underflows (below about 1e-19). For every other v the result is normalize(v), bit for bit.
 /// The zero vector still gives NaN, as normalize does. K = 1 is the scalar twin.
 template <int K>
 inline Vec3v<K> normalize_scaled(const Vec3v<K>& v) {
+    // Almost always |v|^2 is a normal float: then normalize itself (the same bits either way).
+    const vfloat<K> d = dot(v, v);
+    if (all((d >= vfloat<K>(kNormalizeLow)) & (d <= vfloat<K>(kNormalizeHigh)))) return v / sqrt(d);
     const vfloat<K> m = max(abs(v.x), max(abs(v.y), abs(v.z)));
     // The biased exponent of m (its sign bit is clear), kept where 2^(127 - e) is a normal float.
     const vint<K> e = min(max(float_as_int(m) >> 23, vint<K>(1)), vint<K>(253));

@@ -42,7 +42,7 @@ Vec3 whitted_shade_hit(const World& world, const Ray& ray, const Hit& hit, int d
     for (const Light& light : world.lights) {
         const Ray to_light = shadow_ray(light, origin);
         if (dot(n, to_light.dir) <= 0.0f) continue;
-        const Vec3 l = normalize(to_light.dir);
+        const Vec3 l = normalize_scaled<1>(to_light.dir); // |d|^2 overflows for lights 1e20 away
         const Vec3 arriving = light_arriving(light, l);
         if (max_component(arriving) <= 0.0f) continue;
         ++counters.shadow;
