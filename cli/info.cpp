@@ -147,7 +147,8 @@ Run add_info(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("info", "Print statistics of a scene");
     cmd->add_option("scene", o->scene,
                     "Built-in scene name (default: " + scene::builtin_names().front() +
-                        ") or an Open Inventor .iv file");
+                        ") or an Open Inventor .iv file")
+        ->check(non_empty()); // an empty word is a mistake (an unset variable), not the default
     cmd->add_option("--csg", o->csg,
                     "The .csg file of the CSG trees (default: the .iv file's name with .csg, "
                     "when it exists)")
