@@ -3,10 +3,15 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <new>
+#include <string>
 
 #include "cli/commands.h"
+#include "cli/numbers.h"
+#include "core/error.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
+#include "core/io/memory.h"
 
 namespace pips::cli {
 
@@ -31,8 +36,16 @@ Run add_compare(CLI::App& app) {
         ->capture_default_str();
     return [o] {
         const Encoding e = o->encoding == "linear" ? Encoding::linear : Encoding::srgb;
-        const Image a = read_image(o->a, e);
-        const Image b = read_image(o->b, e);
+        const auto read = [&](const std::string& path) {
+            try {
+                return read_image(path, e);
+            } catch (const std::bad_alloc&) {
+                throw Error("out of memory while reading the image " + shown(path) + " (" +
+                            format_bytes(available_memory()) + " available)");
+            }
+        };
+        const Image a = read(o->a);
+        const Image b = read(o->b);
         const double r = rmse(a, b);
         const double p = psnr(a, b);
         std::printf("rmse %.9g\n", r);

@@ -6,11 +6,14 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/numbers.h"
+#include "core/error.h"
+#include "core/io/memory.h"
 #include "scene/builtin.h"
 #include "scene/load.h"
 
@@ -170,9 +173,15 @@ Run add_info(CLI::App& app) {
         if (!looks_like_file) return print_builtin(o->scene);
         std::optional<std::filesystem::path> csg;
         if (!o->csg.empty()) csg = o->csg;
-        const scene::Description d = scene::load_scene(o->scene, csg, [](const scene::Warning& w) {
-            std::cerr << scene::format_warning(w) << "\n";
-        });
+        scene::Description d;
+        try {
+            d = scene::load_scene(o->scene, csg, [](const scene::Warning& w) {
+                std::cerr << scene::format_warning(w) << "\n";
+            });
+        } catch (const std::bad_alloc&) {
+            throw Error("out of memory while reading the scene " + shown(o->scene) + " (" +
+                        format_bytes(available_memory()) + " available)");
+        }
         print_description(d);
         return 0;
     };

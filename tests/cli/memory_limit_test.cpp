@@ -59,6 +59,14 @@ TEST_CASE("a scene file too large for the memory limit is one line, not bad_allo
     CHECK(r.err.find("bad_alloc") == std::string::npos);
     CHECK(r.err.find("internal error") == std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir / "card.png"));
+    // pips info reads the same file: the same kind of line.
+    const PipsResult info =
+        run_command(dir, "ulimit -v 400000 && '" + std::string(PIPS_EXE) + "' info big_card.iv");
+    INFO(info.err);
+    CHECK(info.code == 1);
+    CHECK(line_count(info.err) == 1);
+    CHECK(info.err.find("out of memory while reading the scene 'big_card.iv'") !=
+          std::string::npos);
     std::filesystem::remove(dir / "big_card.iv");
     std::filesystem::remove(dir / "big_card.csg");
 }
