@@ -2,6 +2,7 @@
 // Spawned-ray origins that cannot re-hit the surface they leave.
 
 #include <cmath>
+#include <limits>
 
 #include "core/math/ray.h"
 #include "simd/simd.h"
@@ -25,7 +26,6 @@ inline Vec3v<K> offset_ray_origin(const Vec3v<K>& p, const Vec3v<K>& n,
     constexpr float kOrigin = 1.0f / 32.0f;
     constexpr float kIntScale = 256.0f;
     constexpr float kMaxStep = 65536.0f; // ulps: far below the int range and the float exponent
-    constexpr float kMaxFloat = 3.40282347e38f;
     Vec3v<K> out;
     for (int i = 0; i < 3; ++i) {
         const vfloat<K> zero(0.0f);
@@ -33,8 +33,9 @@ inline Vec3v<K> offset_ray_origin(const Vec3v<K>& p, const Vec3v<K>& n,
         // converting a non-finite float to int or stepping a NaN's bits past INT_MAX, both
         // undefined. |256 n| <= 256 for a unit n: every normal that is meant passes.
         const vfloat<K> scaled = vfloat<K>(kIntScale) * n[i];
-        const vbool<K> steps =
-            (abs(scaled) <= vfloat<K>(kMaxStep)) & (abs(p[i]) <= vfloat<K>(kMaxFloat));
+        const vbool<K> normal_ok = abs(scaled) <= vfloat<K>(kMaxStep);
+        const vbool<K> point_ok = abs(p[i]) <= vfloat<K>(std::numeric_limits<float>::max());
+        const vbool<K> steps = normal_ok & point_ok;
         const vint<K> of_i = to_int(select(steps, scaled, zero));
         const vint<K> step = select(p[i] < zero, vint<K>(0) - of_i, of_i);
         const vfloat<K> p_i = int_as_float(float_as_int(p[i]) + step);

@@ -55,11 +55,9 @@ inline Vec3v<K> normalize_scaled(const Vec3v<K>& v) {
     // Almost always |v|^2 is a normal float: then normalize itself (the same bits either way).
     const vfloat<K> d = dot(v, v);
     if (all((d >= vfloat<K>(kNormalizeLow)) & (d <= vfloat<K>(kNormalizeHigh)))) return v / sqrt(d);
-    const vfloat<K> m = max(abs(v.x), max(abs(v.y), abs(v.z)));
-    // The biased exponent of m (its sign bit is clear), kept where 2^(127 - e) is a normal float.
-    const vint<K> e = min(max(float_as_int(m) >> 23, vint<K>(1)), vint<K>(253));
-    const vfloat<K> scale = int_as_float((vint<K>(254) - e) << 23);
-    return normalize(v * scale);
+    vfloat<K> unit, inv;
+    power_of_two_units<K>(max(abs(v.x), max(abs(v.y), abs(v.z))), unit, inv);
+    return normalize(v * inv);
 }
 
 /// Index of the largest component (0, 1 or 2); ties go to the lower index.
@@ -78,7 +76,8 @@ inline float min_component(const Vec3& v) {
 /// it) for ordinary vectors, and neither inf (components of 1e20, whose products overflow) nor
 /// zero (components of 1e-30, whose products underflow) for extreme ones.
 inline Vec3 cross_direction(const Vec3& a, const Vec3& b) {
-    const float inv = 1.0f / power_of_two_below(max_component(max(abs(a), abs(b))));
+    float unit, inv;
+    power_of_two_below(max_component(max(abs(a), abs(b))), unit, inv);
     return cross(a * inv, b * inv);
 }
 
