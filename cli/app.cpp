@@ -31,38 +31,38 @@ std::unique_ptr<CommandLine> make_command_line() {
     return cl;
 }
 
+namespace {
+
+/// The error line for a first word that is neither one of the app's own options nor a
+/// subcommand, or "": for it CLI11 would say only that a subcommand is required, or print the
+/// general help for "pips WORD --help" and exit 0.
+std::string unknown_first_word(const CLI::App& app, const std::string& word) {
+    if (word.rfind('-', 0) == 0) {
+        const std::string name = word.substr(0, word.find('='));
+        for (const CLI::Option* opt : app.get_options())
+            if (opt->check_name(name)) return {};
+        return "pips: unknown option " + shown(word) + " before the subcommand (see pips --help)";
+    }
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+        if (sub->check_name(word)) return {};
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    return "pips: unknown subcommand " + shown(word) + " (subcommands: " + names + ")";
+}
+
+} // namespace
+
 int run_command_line(CommandLine& cl, int argc, char** argv) {
     CLI::App& app = cl.app;
-    // A first word that names no subcommand: CLI11 would say only that one is required, or
-    // print the general help for "pips WORD --help" and exit 0.
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) {
-        names += (names.empty() ? "" : ", ") + sub->get_name();
-        known |= argc > 1 && sub->check_name(argv[1]);
-    }
-    if (argc > 1 && argv[1][0] == '-') {
-        const std::string first = std::string(argv[1]).substr(0, std::string(argv[1]).find('='));
-        bool option = false;
-        for (const CLI::Option* opt : app.get_options()) option |= opt->check_name(first);
-        if (!option) {
-            std::cerr << "pips: unknown option " << shown(argv[1])
-                      << " before the subcommand (see pips --help)\n";
+    if (argc > 1)
+        if (const std::string error = unknown_first_word(app, argv[1]); !error.empty()) {
+            std::cerr << error << "\n";
             return 2;
         }
-    }
-    if (argc > 1 && argv[1][0] != '-' && !known) {
-        std::cerr << "pips: unknown subcommand " << shown(argv[1]) << " (subcommands: " << names
-                  << ")\n";
-        return 2;
-    }
     try {
         app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
+    } catch (const CLI::Success& e) { // --help, --help-all, --version
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "pips: " << e.what() << " (see pips --help)\n";
@@ -83,7 +83,7 @@ int run_command_line(CommandLine& cl, int argc, char** argv) {
         std::cerr << "pips: " << e.what() << "\n";
         return 1;
     } catch (const std::bad_alloc&) {
-        // The commands name what they were allocating (OutOfMemory, a pips::Error) wherever the
+        // The commands name what they were allocating (naming_allocation_failure) wherever the
         // need can be known; this is what is left.
         std::cerr << "pips: out of memory (an allocation failed outside the checked steps)\n";
         return 1;

@@ -56,8 +56,8 @@ Run add_card_art(CLI::App& app) {
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
     return [o] {
         const auto start = std::chrono::steady_clock::now();
-        // Each texture is drawn in float RGB (12 bytes a pixel) and encoded (3 more), one at a
-        // time.
+        // Each texture is drawn in float RGB (12 bytes a pixel) and encoded to 8-bit RGB (3
+        // more), one at a time; twice that leaves room for the PNG encoder's own buffers.
         const std::uint64_t card_pixels = std::uint64_t(o->width) * std::uint64_t(o->height);
         const std::uint64_t table_pixels =
             std::uint64_t(o->table_size) * std::uint64_t(o->table_size);

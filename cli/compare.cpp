@@ -3,12 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <new>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/numbers.h"
-#include "core/error.h"
 #include "core/image/image_io.h"
 #include "core/image/metrics.h"
 #include "core/io/memory.h"
@@ -37,12 +35,8 @@ Run add_compare(CLI::App& app) {
     return [o] {
         const Encoding e = o->encoding == "linear" ? Encoding::linear : Encoding::srgb;
         const auto read = [&](const std::string& path) {
-            try {
-                return read_image(path, e);
-            } catch (const std::bad_alloc&) {
-                throw Error("out of memory while reading the image " + shown(path) + " (" +
-                            format_bytes(available_memory()) + " available)");
-            }
+            return naming_allocation_failure("reading the image " + shown(path),
+                                             [&] { return read_image(path, e); });
         };
         const Image a = read(o->a);
         const Image b = read(o->b);

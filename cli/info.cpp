@@ -6,13 +6,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <new>
 #include <optional>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/numbers.h"
-#include "core/error.h"
 #include "core/io/memory.h"
 #include "scene/builtin.h"
 #include "scene/load.h"
@@ -173,15 +171,12 @@ Run add_info(CLI::App& app) {
         if (!looks_like_file) return print_builtin(o->scene);
         std::optional<std::filesystem::path> csg;
         if (!o->csg.empty()) csg = o->csg;
-        scene::Description d;
-        try {
-            d = scene::load_scene(o->scene, csg, [](const scene::Warning& w) {
-                std::cerr << scene::format_warning(w) << "\n";
+        const scene::Description d =
+            naming_allocation_failure("reading the scene " + shown(o->scene), [&] {
+                return scene::load_scene(o->scene, csg, [](const scene::Warning& w) {
+                    std::cerr << scene::format_warning(w) << "\n";
+                });
             });
-        } catch (const std::bad_alloc&) {
-            throw Error("out of memory while reading the scene " + shown(o->scene) + " (" +
-                        format_bytes(available_memory()) + " available)");
-        }
         print_description(d);
         return 0;
     };

@@ -140,6 +140,13 @@ inline CLI::Validator square_up_to(int top) {
         "SQUARE");
 }
 
+/// --spp-min above --spp-max is a bad argument naming both (CLI11 checks each option alone).
+inline void check_spp_range(int spp_min, int spp_max) {
+    if (spp_min > spp_max)
+        throw CLI::ValidationError("--spp-min", std::to_string(spp_min) + " exceeds --spp-max " +
+                                                    std::to_string(spp_max));
+}
+
 /// Any text but the empty one (a file name, say).
 inline CLI::Validator non_empty() {
     return CLI::Validator(

@@ -90,7 +90,10 @@ public:
     }
     void finish() {
         if (enabled_ && shown_) std::fprintf(stderr, "\r\x1b[K");
+        shown_ = false;
     }
+    /// Also when the render ends by an error, so that its one line starts a clean line.
+    ~Progress() { finish(); }
 
 private:
     bool enabled_;
@@ -98,6 +101,17 @@ private:
     std::mutex mutex_;
     bool shown_ = false;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
+};
+
+/// The files a render has written, removed again unless it keeps them: all outputs or none.
+struct WrittenFiles {
+    std::vector<std::string> paths;
+    bool keep = false;
+    ~WrittenFiles() {
+        if (keep) return;
+        std::error_code ec;
+        for (const std::string& p : paths) std::filesystem::remove(p, ec);
+    }
 };
 
 /// A CLI usage error (exit 2) for settings CLI11 cannot check alone, before any work.
@@ -206,9 +220,7 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     settings.schlick = o.fresnel == "schlick";
     settings.filter_textures = o.texture_filter == "on";
     settings.aovs = o.aovs;
-    if (o.spp_min > o.spp_max)
-        bad_setting("--spp-min " + std::to_string(o.spp_min) + " exceeds --spp-max " +
-                    std::to_string(o.spp_max));
+    check_spp_range(o.spp_min, o.spp_max);
     try {
         check_adaptive_settings(settings.sampling);
     } catch (const Error& e) {
@@ -252,12 +264,12 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
                             std::to_string(reference.height) + ", the render " +
                             std::to_string(o.width) + "x" + std::to_string(o.height));
         }
-        try {
-            if (!is_file)
+        naming_allocation_failure("reading and building the scene " + shown(name), [&] {
+            if (!is_file) {
                 world.emplace(scene::builtin_scene(name));
-            else if (job && o.broadcast_scene)
+            } else if (job && o.broadcast_scene) {
                 world.emplace(broadcast_scene(*job, name, warn, compile));
-            else {
+            } else {
                 const scene::Description d = scene::load_scene(name, {}, warn);
                 if (root)
                     require_memory("the scene " + shown(name) + " (" +
@@ -265,10 +277,7 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
                                    scene::compile_memory(d));
                 world.emplace(scene::compile_scene(d, warn, nullptr, compile));
             }
-        } catch (const std::bad_alloc&) {
-            throw Error("out of memory while reading and building the scene " + shown(name) + " (" +
-                        format_bytes(available_memory()) + " available)");
-        }
+        });
     } catch (const std::exception& e) {
         // Under mpirun every error goes to the agreement below, so that no rank is left waiting.
         if (!job) throw;
@@ -305,30 +314,17 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     };
     std::vector<RankLine> ranks;
     std::string farm_line;
-    Image image;
-    try {
-        image = job ? render_on_ranks(*job, *world, settings, threads, &report, preview, progress,
-                                      ranks, farm_line)
-                    : render(*world, settings, &report, preview, progress);
-    } catch (const std::bad_alloc&) {
-        meter.finish();
-        throw Error("out of memory while rendering " + render_subject(settings) + " (" +
-                    format_bytes(available_memory()) + " available)");
-    }
+    const Image image = naming_allocation_failure("rendering " + render_subject(settings), [&] {
+        return job ? render_on_ranks(*job, *world, settings, threads, &report, preview, progress,
+                                     ranks, farm_line)
+                   : render(*world, settings, &report, preview, progress);
+    });
     meter.finish();
     // All outputs or none: a failure part-way removes the files this render wrote.
-    std::vector<std::string> written;
+    WrittenFiles written;
     const auto write_output = [&](const Image& picture, const std::string& path) {
-        try {
-            write_image(picture, path);
-        } catch (const std::bad_alloc&) {
-            for (const std::string& w : written) std::filesystem::remove(w);
-            throw Error("out of memory while writing " + shown(path));
-        } catch (...) {
-            for (const std::string& w : written) std::filesystem::remove(w);
-            throw;
-        }
-        written.push_back(path);
+        naming_allocation_failure("writing " + shown(path), [&] { write_image(picture, path); });
+        written.paths.push_back(path);
     };
     for (const std::string& path : outputs) write_output(image, path);
     // The spp and cost AOVs also as pictures (log scale), next to the first output.
@@ -341,18 +337,12 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
         write_output(heat_map(c.values, image.width, image.height, 1.0f, std::max(top, 2.0f), true),
                      path);
     }
-    for (const std::string& path : written) std::cout << path << "\n";
+    for (const std::string& path : written.paths) std::cout << path << "\n";
     if (!o.reference.empty())
         std::printf("reference %s: rmse %.9g, psnr %.4f dB\n", o.reference.c_str(),
                     rmse(image, reference), psnr(image, reference));
-    if (!o.stats_json.empty()) {
-        try {
-            write_stats_json(o.stats_json, name, o, report, threads, ranks);
-        } catch (...) {
-            for (const std::string& w : written) std::filesystem::remove(w);
-            throw;
-        }
-    }
+    if (!o.stats_json.empty()) write_stats_json(o.stats_json, name, o, report, threads, ranks);
+    written.keep = true;
     if (!o.quiet) {
         std::string histogram;
         for (std::size_t k = 0; k < report.spp_histogram.size(); ++k)

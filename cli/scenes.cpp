@@ -11,6 +11,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include "cli/commands.h"
 #include "cli/numbers.h"
@@ -178,17 +179,16 @@ Run add_animate(CLI::App& app) {
         settings.sampling.height = o->height;
         settings.sampling.spp_min = o->spp_min;
         settings.sampling.spp_max = o->spp_max;
-        if (o->spp_min > o->spp_max)
-            throw CLI::ValidationError("--spp-min", std::to_string(o->spp_min) +
-                                                        " exceeds --spp-max " +
-                                                        std::to_string(o->spp_max));
+        check_spp_range(o->spp_min, o->spp_max);
         try {
             check_adaptive_settings(settings.sampling);
         } catch (const Error& e) {
             throw CLI::ValidationError("animate", e.what());
         }
         require_memory("each frame, " + render_subject(settings) + ",",
-                       render_memory(settings, 1, o->threads > 0 ? o->threads : 2).least);
+                       render_memory(settings, 1,
+                                     o->threads > 0 ? o->threads : tbb::info::default_concurrency())
+                           .least);
         const fs::path dir(o->dir);
         // Under mpirun: frames on demand (core/mpi/frame_farm.h); rank 0 writes them all.
         const std::shared_ptr<JobHandle> job = start_job();

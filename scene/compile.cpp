@@ -127,17 +127,16 @@ WorldInput compile_world_input(const Description& d, const WarningSink& warn,
     // Materials bound PER_PART / PER_FACE reach a Cube or Cylinder as one per part; the
     // intersectors do not say which part a ray hit, so the first part's material is drawn.
     for (const Shape& s : d.shapes) {
-        const int parts = s.kind == ShapeKind::cube ? 6 : s.kind == ShapeKind::cylinder ? 3 : 1;
-        for (int i = 1; i < parts; ++i)
-            if (s.part_materials[std::size_t(i)] != s.part_materials[0]) {
-                const std::string kind = s.kind == ShapeKind::cube ? "Cube" : "Cylinder";
-                once(kind + " part materials", s.pos,
-                     kind + " materials bound PER_PART or PER_FACE are not drawn per part yet ('" +
-                         s.name + "' and every " + kind +
-                         " like it drawn in its first part's "
-                         "material)");
-                break;
-            }
+        const std::size_t parts = s.kind == ShapeKind::cube       ? 6
+                                  : s.kind == ShapeKind::cylinder ? 3
+                                                                  : 1;
+        const auto first = s.part_materials.begin();
+        if (std::all_of(first, first + parts, [&](std::uint32_t m) { return m == *first; }))
+            continue;
+        const std::string kind = s.kind == ShapeKind::cube ? "Cube" : "Cylinder";
+        once(kind + " part materials", s.pos,
+             kind + " materials bound PER_PART or PER_FACE are not drawn per part yet ('" + s.name +
+                 "' and every " + kind + " like it drawn in its first part's material)");
     }
     for (const Shape& s : d.shapes) {
         if (s.csg_operand) continue;

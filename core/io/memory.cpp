@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <sstream>
+#include <string>
 
 #include <sys/resource.h>
 #include <unistd.h>

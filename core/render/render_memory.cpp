@@ -53,14 +53,16 @@ RenderMemory render_memory(const RenderSettings& s, int outputs, int threads) {
         all += cells * kCell;
         if (e <= dmin) forced += cells * kCell;
     }
-    // The batches of one level in flight: a chunk of pixels per thread, each with the samples
-    // of the deepest level.
-    const std::uint64_t batches = std::uint64_t(std::max(threads, 1)) * kChunkPixels *
-                                  (std::uint64_t(1) << (2 * dmax)) * kBatchSample;
+    // The batches of a level in flight: a chunk of pixels per thread, each pixel with the
+    // samples of that level (at most all the pixels' samples).
+    const auto batches = [&](int depth) {
+        const std::uint64_t samples = std::uint64_t(1) << (2 * depth);
+        return std::min(std::uint64_t(std::max(threads, 1)) * kChunkPixels, pixels) * samples *
+               kBatchSample;
+    };
     RenderMemory m;
-    m.least = pixels * (per_pixel + forced) +
-              std::min(batches, pixels * (std::uint64_t(1) << (2 * dmin)) * kBatchSample);
-    m.most = pixels * (per_pixel + all) + batches;
+    m.least = pixels * (per_pixel + forced) + batches(dmin);
+    m.most = pixels * (per_pixel + all) + batches(dmax);
     return m;
 }
 
