@@ -34,6 +34,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// A case still running after this long is taken as hung and killed (the bound; cases
+/// take milliseconds): a guard against a hang, not a measure of speed.
 constexpr double kCaseSeconds = 10.0;
 
 struct Outcome {
@@ -174,8 +176,12 @@ std::vector<std::pair<std::string, std::string>> bad_values() {
 
 struct Case {
     std::string what;                  ///< for the report
-    std::vector<std::string> args;     ///< after the subcommand's base, with OUT unexpanded
+    std::vector<std::string> args;     ///< the case's own arguments
     std::vector<std::string> mentions; ///< the failure line must contain one of these
+    /// The option whose base value the case replaces (null: none), or true when args are all
+    /// the positionals, replacing the base's.
+    const CLI::Option* option = nullptr;
+    bool positionals = false;
 };
 
 std::string first_line(const std::string& s) {
@@ -203,16 +209,13 @@ Tally fuzz_subcommand(const std::string& sub) {
             // Positionals in order: the fuzzed one replaces its base value.
             const int index = positional_index++;
             auto with = [&](const std::string& what, const std::string& v) {
-                std::vector<std::string> args;
-                for (int k = 0; k < int(base.positionals.size()) || k <= index; ++k)
-                    args.push_back(k == index ? v
-                                   : k < int(base.positionals.size())
-                                       ? base.positionals[std::size_t(k)]
-                                       : std::string("x"));
+                std::vector<std::string> args = base.positionals;
+                if (args.size() <= std::size_t(index)) args.resize(std::size_t(index) + 1, "x");
+                args[std::size_t(index)] = v;
                 std::vector<std::string> m = mentions;
                 m.push_back(v);
                 m.push_back(cli::shown(v).substr(0, 30));
-                cases.push_back({opt->get_name(true) + " " + what, args, m});
+                cases.push_back({opt->get_name(true) + " " + what, args, m, nullptr, true});
             };
             for (const auto& [what, v] : bad_values()) with(what, v);
             with("a folder", "OUT");
@@ -226,7 +229,7 @@ Tally fuzz_subcommand(const std::string& sub) {
                                                            : "--" + opt->get_lnames().front();
         const bool flag = opt->get_expected_max() == 0;
         auto with = [&](const std::string& what, std::vector<std::string> args) {
-            cases.push_back({name + " " + what, std::move(args), mentions});
+            cases.push_back({name + " " + what, std::move(args), mentions, opt});
         };
         if (flag) {
             with("twice", {name, name});
@@ -240,8 +243,7 @@ Tally fuzz_subcommand(const std::string& sub) {
             if (names(*opt, n)) valid = v;
         if (valid.empty() || valid.front() == '[') valid = "1";
         with("twice", {name, valid, name, valid});
-        if (names(*opt, "--output") || opt->get_name().find("json") != std::string::npos ||
-            names(*opt, "--preview")) {
+        if (names(*opt, "--output") || names(*opt, "--stats-json") || names(*opt, "--preview")) {
             const std::string ext = sub == "render" ? ".png" : sub == "cardgen" ? ".iv" : "";
             with("in a folder nobody may write", {name, "/proc/pips-fuzz" + ext});
             with("a folder", {name, "OUT"});
@@ -265,22 +267,13 @@ Tally fuzz_subcommand(const std::string& sub) {
         // The positionals first (the base's, or the case's when it fuzzes one: a vector option
         // such as --output would take them as its values), then the base options the case does
         // not fuzz, then the case's own arguments.
-        bool fuzzes_positional = false;
-        for (const CLI::Option* opt : app->get_options())
-            if (opt->get_positional() && c.what.rfind(opt->get_name(true) + " ", 0) == 0)
-                fuzzes_positional = true;
-        const std::string fuzzed_name = c.what.substr(0, c.what.find(' '));
-        const CLI::Option* fuzzed = nullptr;
-        for (const CLI::Option* opt : app->get_options())
-            if (!opt->get_positional() && names(*opt, fuzzed_name)) fuzzed = opt;
-        for (const std::string& p : fuzzes_positional ? c.args : base.positionals)
-            args.push_back(p);
+        for (const std::string& p : c.positionals ? c.args : base.positionals) args.push_back(p);
         for (const auto& [n, v] : base.options) {
-            if (fuzzed && names(*fuzzed, n)) continue;
+            if (c.option && names(*c.option, n)) continue;
             args.push_back(n);
             if (!v.empty()) args.push_back(v);
         }
-        if (!fuzzes_positional)
+        if (!c.positionals)
             for (const std::string& a : c.args) args.push_back(a);
         const std::set<std::string> before = files_under(dir);
         const Outcome r = run_exact(dir, args);
@@ -296,7 +289,7 @@ Tally fuzz_subcommand(const std::string& sub) {
                         r.err.empty() ? "\n" : first_line(r.err).append("\n").c_str());
         if (r.code != 0) {
             CHECK(test::line_count(r.err) == 1);
-            CHECK(r.err.back() == '\n');
+            CHECK((!r.err.empty() && r.err.back() == '\n'));
             bool named = false;
             for (const std::string& m : c.mentions)
                 named |= !m.empty() && first_line(r.err).find(m) != std::string::npos;

@@ -11,13 +11,22 @@
 
 using namespace pips::test;
 
+namespace {
+
+/// pips with these arguments in `dir`, under `ulimit -v kib` (address space, KiB).
+PipsResult run_pips_limited(const std::filesystem::path& dir, int kib, const std::string& args) {
+    return run_command(dir, "ulimit -v " + std::to_string(kib) + " && '" + std::string(PIPS_EXE) +
+                                "' " + args);
+}
+
+} // namespace
+
 TEST_CASE("a render too large for the memory limit fails before work, saying how much",
           "[cli][memory]") {
     const auto dir = scratch_dir("memory_limit");
     std::filesystem::remove(dir / "big.png");
     // 6 GB of address space: the 16384x16384 film and sampler need about 27 GiB.
-    const PipsResult r = run_command(dir, "ulimit -v 6000000 && '" + std::string(PIPS_EXE) +
-                                              "' render test -W 16384 -H 16384 -o big.png");
+    const PipsResult r = run_pips_limited(dir, 6000000, "render test -W 16384 -H 16384 -o big.png");
     INFO(r.err);
     CHECK(r.code == 1);
     CHECK(line_count(r.err) == 1);
@@ -35,8 +44,7 @@ TEST_CASE("a render too large for the memory limit fails before work, saying how
 TEST_CASE("a render that fits under the memory limit renders", "[cli][memory]") {
     const auto dir = scratch_dir("memory_limit");
     std::filesystem::remove(dir / "small.png");
-    const PipsResult r = run_command(dir, "ulimit -v 6000000 && '" + std::string(PIPS_EXE) +
-                                              "' render test -W 64 -H 48 -q -o small.png");
+    const PipsResult r = run_pips_limited(dir, 6000000, "render test -W 64 -H 48 -q -o small.png");
     INFO(r.err);
     CHECK(r.code == 0);
     CHECK(std::filesystem::exists(dir / "small.png"));
@@ -50,8 +58,7 @@ TEST_CASE("a scene file too large for the memory limit is one line, not bad_allo
         run_pips(dir, "cardgen -o big_card.iv --strips-x 500 --strips-y 500 -q");
     REQUIRE(made.code == 0);
     std::filesystem::remove(dir / "card.png");
-    const PipsResult r = run_command(dir, "ulimit -v 400000 && '" + std::string(PIPS_EXE) +
-                                              "' render big_card.iv -W 8 -H 8 -o card.png");
+    const PipsResult r = run_pips_limited(dir, 400000, "render big_card.iv -W 8 -H 8 -o card.png");
     INFO(r.err);
     CHECK(r.code == 1);
     CHECK(line_count(r.err) == 1);
@@ -60,8 +67,7 @@ TEST_CASE("a scene file too large for the memory limit is one line, not bad_allo
     CHECK(r.err.find("internal error") == std::string::npos);
     CHECK_FALSE(std::filesystem::exists(dir / "card.png"));
     // pips info reads the same file: the same kind of line.
-    const PipsResult info =
-        run_command(dir, "ulimit -v 400000 && '" + std::string(PIPS_EXE) + "' info big_card.iv");
+    const PipsResult info = run_pips_limited(dir, 400000, "info big_card.iv");
     INFO(info.err);
     CHECK(info.code == 1);
     CHECK(line_count(info.err) == 1);

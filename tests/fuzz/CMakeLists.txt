@@ -28,7 +28,7 @@ foreach(reader iv csg)
   target_link_options(pips_fuzz_${reader} PRIVATE ${PIPS_FUZZ_FLAGS})
 endforeach()
 
-# The extreme scenes of issue 17 rendered under the sanitizers: a plain executable (no libFuzzer),
+# The extreme scenes (tests/support/extreme_scenes.h) rendered under the sanitizers: a plain executable (no libFuzzer),
 # with the core and scene libraries it links. Those carry ASan and UBSan only when the build is
 # configured with -DPIPS_SANITIZE=ON (scripts/test does), so that a report inside the renderer
 # is caught where it happens.

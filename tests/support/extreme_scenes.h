@@ -1,5 +1,5 @@
 #pragma once
-// Valid but extreme scenes (issue 17, "No NaN or inf reaches an image"): degenerate and sliver
+// Valid but extreme scenes, for "no NaN or inf reaches an image": degenerate and sliver
 // triangles, spheres of radius 0 and 1e30, geometry near 1e30 and 1e-30, coincident CSG faces,
 // a CSG tree 200 deep, area lights of zero and huge area, ior 1 and 10, clear solids, 1000
 // lights, cameras inside solids. Each is a scene::Description built in code, the way the
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/render/render.h"
 #include "scene/description.h"
 
 namespace pips::test {
@@ -35,6 +36,17 @@ std::vector<ExtremeScene> extreme_scenes(const std::filesystem::path& scratch);
 /// and a point light at that scale. Scaling by a power of two is exact, so the renders at every
 /// exponent should match the one at 0.
 ExtremeScene scaled_coordinates(int exponent);
+
+/// How every extreme scene is rendered: 32x24, 1 to 16 samples per pixel and 4 + 16 area-light
+/// rays (so the adaptive sampler and the area-light refinement both run), every AOV.
+inline RenderSettings extreme_render_settings() {
+    RenderSettings s;
+    s.sampling.width = 32, s.sampling.height = 24;
+    s.sampling.spp_min = 1, s.sampling.spp_max = 16;
+    s.shadow_samples = 4, s.shadow_refine = 2;
+    s.aovs = {"spp", "depth", "normal", "albedo", "cost"};
+    return s;
+}
 
 /// The fraction of pixels of an RGB buffer (3 floats a pixel) with some channel above 0.
 float lit_fraction(const std::vector<float>& rgb);

@@ -1,4 +1,4 @@
-// Issue 17: geometry of huge and tiny magnitudes (core/math/vec3.h normalize_scaled and
+// Geometry of huge and tiny magnitudes (core/math/vec3.h normalize_scaled and
 // cross_direction, core/geometry/sphere.h, core/geometry/triangle.h): finite answers where the
 // plain formulas overflow or underflow, and bit-identical ones where they do not.
 

@@ -1,9 +1,8 @@
-// Issue 17: valid but extreme scenes (tests/support/extreme_scenes.h) render through the
+// Valid but extreme scenes (tests/support/extreme_scenes.h) render through the
 // adaptive sampler and the area-light refinement without a NaN or inf in any pixel, and show
 // what each promises (lit where something is hit).
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/render/render.h"
@@ -17,15 +16,6 @@ using namespace pips;
 
 namespace {
 
-RenderSettings extreme_settings() {
-    RenderSettings s;
-    s.sampling.width = 32, s.sampling.height = 24;
-    s.sampling.spp_min = 1, s.sampling.spp_max = 16;
-    s.shadow_samples = 4, s.shadow_refine = 2;
-    s.aovs = {"spp", "depth", "normal", "albedo", "cost"};
-    return s;
-}
-
 double mean(const std::vector<float>& v) {
     double sum = 0;
     for (float x : v) sum += x;
@@ -36,12 +26,9 @@ double mean(const std::vector<float>& v) {
 void check_scene(const test::ExtremeScene& s) {
     INFO(s.name << ": " << s.what);
     const World world = scene::compile_scene(s.description);
-    const auto start = std::chrono::steady_clock::now();
     RenderReport report;
-    const Image image = render(world, extreme_settings(), &report);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    INFO("rendered in " << seconds << " s, " << report.samples << " samples");
+    const Image image = render(world, test::extreme_render_settings(), &report);
+    INFO(report.samples << " samples");
     test::require_finite(image);
     CHECK(test::lit_fraction(image.rgb) >= s.min_lit_fraction);
     // Every pixel got at least one sample and none more than the maximum.
@@ -67,7 +54,7 @@ TEST_CASE("extreme scenes render with every pixel finite", "[render][extreme]") 
 // magnitude for a tiny scene (core/math/offset.h), moves shadow-ray origins by up to 1% of
 // the scene's unit: measured RMSE 0.0047, largest difference 0.049 on a 0..1 scale.
 TEST_CASE("coordinates scaled by 2^97 and 2^-103 render as at scale 1", "[render][extreme]") {
-    RenderSettings settings = extreme_settings();
+    RenderSettings settings = test::extreme_render_settings();
     settings.aovs.clear();
     const Image unit =
         render(scene::compile_scene(test::scaled_coordinates(0).description), settings);
@@ -102,7 +89,7 @@ TEST_CASE("the 1000 lights add up to more than any one of them", "[render][extre
     REQUIRE(it != scenes.end());
     scene::Description one = it->description;
     one.lights.resize(1);
-    RenderSettings settings = extreme_settings();
+    RenderSettings settings = test::extreme_render_settings();
     settings.aovs.clear();
     const Image all = render(scene::compile_scene(it->description), settings);
     const Image single = render(scene::compile_scene(one), settings);
