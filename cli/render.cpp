@@ -21,6 +21,7 @@
 #include "cli/commands.h"
 #include "cli/numbers.h"
 #include "cli/output_paths.h"
+#include "cli/progress.h"
 #include "cli/ranks.h"
 #include "core/error.h"
 #include "core/image/heat_map.h"
@@ -47,6 +48,8 @@ struct RenderOptions {
     int spp = 0; ///< shorthand: spp_min = spp_max = spp (stratified)
     int spp_min = 1;
     int spp_max = 64;
+    std::string refine = "error";
+    float tolerance = 0.01f;
     std::vector<float> contrast = {0.4f, 0.3f, 0.6f};
     std::uint64_t seed = 0;
     int depth = 8;
@@ -64,43 +67,6 @@ struct RenderOptions {
     bool quiet = false;
     std::string missing_textures = "error";
     bool broadcast_scene = false;
-};
-
-/// Progress on stderr while rendering, when it is a terminal: at most ten updates a second of
-/// the level, samples, camera rays per second, elapsed time and, when the total is known
-/// (stratified sampling), the estimated time left.
-class Progress {
-public:
-    Progress(bool enabled, std::uint64_t total) : enabled_(enabled), total_(total) {}
-
-    void update(int level, int levels, std::uint64_t samples) {
-        if (!enabled_) return;
-        const std::lock_guard lock(mutex_);
-        const auto now = std::chrono::steady_clock::now();
-        if (shown_ && now - last_ < std::chrono::milliseconds(100)) return;
-        last_ = now, shown_ = true;
-        const double elapsed = std::chrono::duration<double>(now - start_).count();
-        const double rate = elapsed > 0 ? double(samples) / elapsed : 0.0;
-        std::fprintf(stderr, "\rpips render: level %d/%d, %.2fM samples, %.2f Mrays/s, %.1f s",
-                     level + 1, levels, double(samples) * 1e-6, rate * 1e-6, elapsed);
-        if (total_ > 0 && rate > 0)
-            std::fprintf(stderr, ", %3.0f%%, %.1f s left", 100.0 * double(samples) / double(total_),
-                         double(total_ - std::min(samples, total_)) / rate);
-        std::fprintf(stderr, "\x1b[K");
-    }
-    void finish() {
-        if (enabled_ && shown_) std::fprintf(stderr, "\r\x1b[K");
-        shown_ = false;
-    }
-    /// Also when the render ends by an error, so that its one line starts a clean line.
-    ~Progress() { finish(); }
-
-private:
-    bool enabled_;
-    std::uint64_t total_;
-    std::mutex mutex_;
-    bool shown_ = false;
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };
 
 /// The files a render has written, removed again unless it keeps them: all outputs or none.
@@ -174,10 +140,11 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
 std::string settings_fingerprint(const RenderOptions& o, const std::string& scene) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "%s %dx%d spp %d-%d contrast %.9g,%.9g,%.9g seed %llu depth %d cutoff %.9g "
-                  "shadow %d/%d fresnel %s filter %s missing %s, %d-wide",
-                  scene.c_str(), o.width, o.height, o.spp_min, o.spp_max, double(o.contrast[0]),
-                  double(o.contrast[1]), double(o.contrast[2]), (unsigned long long)o.seed, o.depth,
+                  "%s %dx%d spp %d-%d refine %s tolerance %.9g contrast %.9g,%.9g,%.9g seed %llu "
+                  "depth %d cutoff %.9g shadow %d/%d fresnel %s filter %s missing %s, %d-wide",
+                  scene.c_str(), o.width, o.height, o.spp_min, o.spp_max, o.refine.c_str(),
+                  double(o.tolerance), double(o.contrast[0]), double(o.contrast[1]),
+                  double(o.contrast[2]), (unsigned long long)o.seed, o.depth,
                   double(o.cutoff), o.shadow_samples, o.shadow_refine, o.fresnel.c_str(),
                   o.texture_filter.c_str(), o.missing_textures.c_str(), W);
     return buf;
@@ -212,6 +179,8 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     settings.sampling.spp_max = o.spp_max;
     if (o.contrast.size() != 3) bad_setting("--contrast takes three thresholds R,G,B");
     settings.sampling.contrast = {o.contrast[0], o.contrast[1], o.contrast[2]};
+    settings.sampling.refine = o.refine == "mitchell" ? RefineRule::mitchell : RefineRule::error;
+    settings.sampling.tolerance = o.tolerance;
     settings.sampling.seed = o.seed;
     settings.max_depth = o.depth;
     settings.cutoff = o.cutoff;
@@ -304,14 +273,9 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
             if (!o.quiet)
                 std::fprintf(stderr, "pips render: preview level %d of %d\n", level + 1, levels);
         };
-    Progress meter(!o.quiet && isatty(STDERR_FILENO),
-                   o.spp_min == o.spp_max
-                       ? std::uint64_t(o.width) * std::uint64_t(o.height) * std::uint64_t(o.spp_min)
-                       : 0);
+    ProgressLine meter(!o.quiet && isatty(STDERR_FILENO));
     RenderReport report;
-    const SampleProgress progress = [&](int level, int levels, std::uint64_t samples) {
-        meter.update(level, levels, samples);
-    };
+    const SampleProgress progress = [&](const SamplingProgress& p) { meter.update(p); };
     std::vector<RankLine> ranks;
     std::string farm_line;
     const Image image = naming_allocation_failure("rendering " + render_subject(settings), [&] {
@@ -402,6 +366,17 @@ Run add_render(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--spp-max", o->spp_max, "Samples no pixel exceeds (adaptive refinement)")
         ->check(power_of_4(1024))
+        ->capture_default_str();
+    cmd->add_option("--refine", o->refine,
+                    "Below pixel size, split a region where: error (its share of the pixel times "
+                    "the colour difference around it exceeds --tolerance) or mitchell (the "
+                    "contrast around it exceeds --contrast, the seed's rule)")
+        ->check(CLI::IsMember({"error", "mitchell"}))
+        ->capture_default_str();
+    cmd->add_option("--tolerance", o->tolerance,
+                    "--refine error: how far a region may move its pixel (linear RGB) and stay "
+                    "unsplit")
+        ->check(real_in(0.0, 1e30, true))
         ->capture_default_str();
     cmd->add_option("--contrast", o->contrast,
                     "Split thresholds R,G,B of Mitchell's contrast, each in (0, 1]")

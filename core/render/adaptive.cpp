@@ -12,6 +12,7 @@
 
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "core/error.h"
 #include "core/io/memory.h"
@@ -23,8 +24,12 @@ namespace {
 
 constexpr int kMaxDepth = 5; ///< 4^5 = 1024 samples per pixel: regions of 1/32 pixel
 constexpr int kBlock = 4;    ///< samples are batched in 4x4 blocks of cells
-/// Samples below pixel size past which a batch for RemoteShade ends (at the next pixel).
+/// Samples of a batch below pixel size: shaded here, and for RemoteShade (fewer, larger
+/// messages).
+constexpr std::size_t kShadeBatch = 1024;
 constexpr std::size_t kRemoteBatch = 2048;
+/// Most new samples below pixel size held at once (a slab): about 80 bytes each.
+constexpr std::size_t kSlab = std::size_t(1) << 18;
 
 /// A region's sample: where it is and what it saw. `region` marks the cells of a pixel's grid
 /// that are regions of the grid's depth (the others repeat a coarser region); `split` is the
@@ -65,6 +70,17 @@ bool diverges(const Vec3* colours, int n, const Vec3& threshold) {
             lo = std::min(lo, colours[i][k]), hi = std::max(hi, colours[i][k]);
         const float sum = hi + lo;
         if (sum > 0.0f && (hi - lo) > threshold[k] * sum) return true;
+    }
+    return false;
+}
+
+/// Whether the colours differ by more than `limit` in some channel.
+bool differs(const Vec3* colours, int n, float limit) {
+    for (int k = 0; k < 3; ++k) {
+        float lo = colours[0][k], hi = colours[0][k];
+        for (int i = 1; i < n; ++i)
+            lo = std::min(lo, colours[i][k]), hi = std::max(hi, colours[i][k]);
+        if (hi - lo > limit) return true;
     }
     return false;
 }
@@ -127,6 +143,103 @@ void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
     after(n);
 }
 
+/// A level's new samples below pixel size, a slab of split pixels at a time: positions, targets
+/// and colours in the order the pixels' sums add them, and `order`, the same samples sorted by
+/// their cells' Morton keys, which the shading batches follow.
+struct Slab {
+    std::vector<float> x, y;
+    std::vector<Batch::Target> target;
+    std::vector<std::uint64_t> key;
+    std::vector<std::uint32_t> order;
+    std::vector<Vec3> colour;
+
+    void resize(std::size_t n) {
+        x.resize(n), y.resize(n), target.resize(n), key.resize(n), order.resize(n);
+        colour.resize(n);
+    }
+    /// Stores samples [first, last)'s colours in their cells and adds them to their pixel's sum
+    /// (Batch::apply).
+    void apply(std::size_t first, std::size_t last, double* sums, std::uint32_t* counts) const {
+        for (std::size_t i = first; i < last; ++i) {
+            const Batch::Target& t = target[i];
+            if (t.cell) t.cell->colour = colour[i];
+            for (int k = 0; k < 3; ++k)
+                sums[3 * t.pixel + std::size_t(k)] +=
+                    t.weight * (double(colour[i][k]) - double(t.replaced[k]));
+            ++counts[t.pixel];
+        }
+    }
+};
+
+/// The samples slab.order[first .. last) shaded as one batch, here or (when remote takes it)
+/// elsewhere, their colours put in place, then after(samples).
+void shade_sorted(Slab& slab, std::size_t first, std::size_t last, const ShadeSamples& shade,
+                  const RemoteShade* remote, float cell,
+                  const std::function<void(std::size_t)>& after) {
+    struct Sorted {
+        std::vector<float> x, y;
+        std::vector<Vec3> colour;
+    };
+    auto batch = std::make_unique<Sorted>();
+    const std::size_t n = last - first;
+    batch->x.resize(n), batch->y.resize(n), batch->colour.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        const std::uint32_t i = slab.order[first + j];
+        batch->x[j] = slab.x[i], batch->y[j] = slab.y[i];
+    }
+    const auto put = [&slab, first](const Sorted& b) {
+        for (std::size_t j = 0; j < b.colour.size(); ++j)
+            slab.colour[slab.order[first + j]] = b.colour[j];
+    };
+    if (remote && remote->offer) {
+        Sorted* raw = batch.get();
+        if (remote->offer(raw->x.data(), raw->y.data(), n, cell, raw->colour.data(),
+                          [raw, put, after](bool ok) {
+                              const std::unique_ptr<Sorted> own(raw);
+                              if (!ok) return;
+                              put(*own);
+                              after(own->x.size());
+                          })) {
+            (void)batch.release(); // the done callback owns it now
+            return;
+        }
+    }
+    shade(batch->x.data(), batch->y.data(), n, cell, batch->colour.data());
+    put(*batch);
+    after(n);
+}
+
+/// The cells of a pixel's next grid (twice as fine per side), each repeating the region of the
+/// grid above that covers it, split only where that region is a region and split.
+void copy_down(const Cell* g, Cell* out, int side) {
+    const int cside = 2 * side;
+    for (int sy = 0; sy < side; ++sy)
+        for (int sx = 0; sx < side; ++sx) {
+            const Cell& parent = g[sy * side + sx];
+            for (int q = 0; q < 4; ++q) {
+                Cell& c = out[(2 * sy + (q >> 1)) * cside + 2 * sx + (q & 1)];
+                c = parent;
+                c.split = false;
+                c.region = parent.region && parent.split;
+            }
+        }
+}
+
+/// Interleaves the bits of x and y (each below 2^32): neighbours on the image stay near in the
+/// order of the keys.
+std::uint64_t morton(std::uint64_t x, std::uint64_t y) {
+    const auto spread = [](std::uint64_t v) {
+        v &= 0xffffffffull;
+        v = (v | (v << 16)) & 0x0000ffff0000ffffull;
+        v = (v | (v << 8)) & 0x00ff00ff00ff00ffull;
+        v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0full;
+        v = (v | (v << 2)) & 0x3333333333333333ull;
+        v = (v | (v << 1)) & 0x5555555555555555ull;
+        return v;
+    };
+    return spread(x) | spread(y) << 1;
+}
+
 /// Waits for the batches remote took, also when leaving render_adaptive by an exception (their
 /// done callbacks write into the level's grids).
 struct DrainGuard {
@@ -178,6 +291,11 @@ void check_adaptive_settings(const AdaptiveSettings& s) {
         throw Error("minimum samples per pixel (" + std::to_string(s.spp_min) +
                     ") exceeds the maximum (" + std::to_string(s.spp_max) + ")");
     if (s.tile < 4) throw Error("tile size must be at least 4, got " + std::to_string(s.tile));
+    if (!(s.tolerance > 0.0f && std::isfinite(s.tolerance))) {
+        char got[32];
+        std::snprintf(got, sizeof got, "%g", double(s.tolerance));
+        throw Error(std::string("the error tolerance must be finite and above 0, got ") + got);
+    }
     for (int k = 0; k < 3; ++k)
         if (!(s.contrast[k] > 0.0f && s.contrast[k] <= 1.0f)) {
             char got[32];
@@ -199,6 +317,28 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     AdaptiveResult result;
     result.levels = levels;
     std::atomic<std::uint64_t> shaded{0};
+    // The progress estimate (SamplingProgress::expected): through pixel size every cell of the
+    // pixel level holds one sample, so W * H; below it, per depth, 3 new samples per region that
+    // splits (the child its sample fell in keeps it).
+    const std::uint64_t pixel_count = std::uint64_t(W) * std::uint64_t(H);
+    std::atomic<std::uint64_t> expected{0};
+    const auto estimate = [&](int decided, std::uint64_t shaded_through, double splits,
+                              double share) {
+        // decided: the last depth whose splits are known (splits of them, `share` of its
+        // regions), -1 for none; shaded_through: the samples through that depth.
+        double total = double(shaded_through);
+        for (int d = decided + 1; d < dmax; ++d) {
+            const double regions = d == 0 ? double(pixel_count) : 4.0 * splits;
+            splits = regions * (d < dmin ? 1.0 : share);
+            total += 3.0 * splits;
+        }
+        expected = std::uint64_t(total);
+    };
+    estimate(-1, pixel_count, 0.0, 0.25);
+    const auto report = [&](int level, std::uint64_t n) {
+        const std::uint64_t done = shaded += n;
+        if (progress) progress({level, levels, done, expected.load(), 0});
+    };
 
     // ---- down to pixels: every region splits ----
     std::vector<Cell> grid(1);
@@ -211,7 +351,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         b->add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
         finish_batch(std::move(b), shade, nullptr, float(1 << P), nullptr, nullptr,
                      [](std::size_t) {});
-        shaded = 1;
+        report(0, 1);
     }
     auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
         if (!on_level) return;
@@ -251,10 +391,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             },
             [&](std::unique_ptr<Batch> batch) {
                 finish_batch(std::move(batch), shade, remote, float(cell), nullptr, nullptr,
-                             [&, level](std::size_t n) {
-                                 const std::uint64_t done = shaded += n;
-                                 if (progress) progress(level, levels, done);
-                             });
+                             [&, level](std::size_t n) { report(level, n); });
             });
         guard.drain();
         grid = std::move(next);
@@ -307,10 +444,14 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                     active.push_back(
                         std::uint32_t(std::size_t(y) * std::size_t(W) + std::size_t(x)));
     constexpr std::size_t kChunk = 256; // pixels per parallel task
+    double last_splits = 0.0;           // regions the last depth split (for the estimate)
     for (int d = 0; d < dmax; ++d) {    // every level, so the preview sees each
         const int side = 1 << d;
         const bool forced = d < dmin;
         const int level = P + d + 1;
+        const bool mitchell = s.refine == RefineRule::mitchell;
+        // error: a region of depth d covers 4^-d of its pixel.
+        const float limit = s.tolerance * float(1 << (2 * d));
         // Decide, for every region of depth d, from the finished samples of depth d.
         std::vector<std::uint8_t> splits(active.size(), 0);
         tbb::parallel_for(
@@ -337,7 +478,8 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                                     if (x < 0 || y < 0 || x >= W * side || y >= H * side) continue;
                                     around[n++] = colour_at(d, x, y);
                                 }
-                            c.split = diverges(around, n, s.contrast);
+                            c.split = mitchell ? diverges(around, n, s.contrast)
+                                               : differs(around, n, limit);
                             any |= c.split;
                         }
                     splits[a] = any;
@@ -365,63 +507,121 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         const int cside = 2 * side;
         const float csize = 1.0f / float(cside);           // pixels per side of a child cell
         const double weight = 1.0 / double(cside * cside); // a child's share of its pixel
-        tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
-            [&](const auto& r) {
-                auto batch = std::make_unique<Batch>();
-                const auto flush = [&] {
-                    finish_batch(std::move(batch), shade, remote, csize, sum.data(),
-                                 result.samples_in_pixel.data(), [&, level](std::size_t n) {
-                                     const std::uint64_t done = shaded += n;
-                                     if (progress) progress(level, levels, done);
-                                 });
-                };
-                for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    // Batches for other processes end at a pixel past kRemoteBatch samples, so
-                    // that the ends of levels wait for smaller last batches. A pixel's samples
-                    // stay in one batch, added to its sum in the same order: the image does not
-                    // change.
-                    if (remote && batch->x.size() >= kRemoteBatch) {
-                        flush();
-                        batch = std::make_unique<Batch>();
+        // Calls sink(x, y, target, key) for each new sample of split pixel next[i], in the
+        // order its sums add them; key is the sample's cell on the whole image's grid of this
+        // depth, in Morton order.
+        const auto new_samples = [&](std::size_t i, auto&& sink) {
+            const std::size_t p = next[i];
+            const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
+            const Cell* g = &arena[d][offset[p]];
+            Cell* out = keep ? &arena[d + 1][next_offset[i]] : nullptr;
+            for (int sy = 0; sy < side; ++sy)
+                for (int sx = 0; sx < side; ++sx) {
+                    const Cell& parent = g[sy * side + sx];
+                    const bool split = parent.region && parent.split;
+                    for (int q = 0; q < 4; ++q) {
+                        const int cx = 2 * sx + (q & 1), cy = 2 * sy + (q >> 1);
+                        Cell* c = keep ? &out[cy * cside + cx] : nullptr;
+                        if (!split) continue;
+                        // The child the parent's sample fell in keeps it.
+                        if (int((parent.x - float(px)) * float(cside)) == cx &&
+                            int((parent.y - float(py)) * float(cside)) == cy)
+                            continue;
+                        const std::uint64_t gx =
+                            std::uint64_t(px) * std::uint64_t(cside) + std::uint64_t(cx);
+                        const std::uint64_t gy =
+                            std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
+                        const std::uint64_t cell_key = gy << 32 | gx;
+                        const float x = jitter(float(px) + float(cx) * csize, csize,
+                                               hash_uniform(s.seed, std::uint64_t(level), cell_key, 0));
+                        const float y = jitter(float(py) + float(cy) * csize, csize,
+                                               hash_uniform(s.seed, std::uint64_t(level), cell_key, 1));
+                        sink(x, y, Batch::Target{c, p, weight, parent.colour}, morton(gx, gy));
                     }
-                    const std::size_t p = next[i];
-                    const int px = int(p % std::size_t(W)), py = int(p / std::size_t(W));
-                    const Cell* g = &arena[d][offset[p]];
-                    Cell* out = keep ? &arena[d + 1][next_offset[i]] : nullptr;
-                    for (int sy = 0; sy < side; ++sy)
-                        for (int sx = 0; sx < side; ++sx) {
-                            const Cell& parent = g[sy * side + sx];
-                            const bool split = parent.region && parent.split;
-                            for (int q = 0; q < 4; ++q) {
-                                const int cx = 2 * sx + (q & 1), cy = 2 * sy + (q >> 1);
-                                Cell* c = keep ? &out[cy * cside + cx] : nullptr;
-                                if (c) *c = parent, c->split = false, c->region = split;
-                                if (!split) continue;
-                                // The child the parent's sample fell in keeps it.
-                                if (int((parent.x - float(px)) * float(cside)) == cx &&
-                                    int((parent.y - float(py)) * float(cside)) == cy)
-                                    continue;
-                                const std::uint64_t gx =
-                                    std::uint64_t(px) * std::uint64_t(cside) + std::uint64_t(cx);
-                                const std::uint64_t gy =
-                                    std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
-                                const std::uint64_t key = gy << 32 | gx;
-                                const float x =
-                                    jitter(float(px) + float(cx) * csize, csize,
-                                           hash_uniform(s.seed, std::uint64_t(level), key, 0));
-                                const float y =
-                                    jitter(float(py) + float(cy) * csize, csize,
-                                           hash_uniform(s.seed, std::uint64_t(level), key, 1));
-                                if (c) c->x = x, c->y = y;
-                                batch->add(x, y, {c, p, weight, parent.colour});
-                            }
-                        }
                 }
-                flush();
-            },
-            tbb::simple_partitioner());
-        guard.drain();
+        };
+        // The next depth's grids: each child repeats its parent until its own sample arrives.
+        if (keep)
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
+                              [&](const auto& r) {
+                                  for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                      copy_down(&arena[d][offset[next[i]]],
+                                                &arena[d + 1][next_offset[i]], side);
+                              });
+        // The level's samples go in slabs of whole pixels (bounding the memory they take),
+        // shaded in batches of neighbours on the image (Morton order across the slab) so that
+        // a batch makes coherent packets however sparse the split pixels are, then added to
+        // their pixels' sums pixel by pixel, each in its own order: the image does not depend
+        // on batches, threads or ranks.
+        std::vector<std::uint32_t> count(next.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
+                          [&](const auto& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                  std::uint32_t k = 0;
+                                  new_samples(i, [&](float, float, const Batch::Target&,
+                                                     std::uint64_t) { ++k; });
+                                  count[i] = k;
+                              }
+                          });
+        {
+            std::uint64_t level_samples = 0;
+            for (const std::uint32_t k : count) level_samples += k;
+            const double splits = double(level_samples) / 3.0;
+            const double regions = d == 0 ? double(pixel_count) : 4.0 * last_splits;
+            estimate(d, shaded.load() + level_samples, splits,
+                     regions > 0.0 ? splits / regions : 0.0);
+            last_splits = splits;
+        }
+        const auto shade_slab = [&](std::size_t begin, std::size_t end, std::size_t total) {
+            Slab slab;
+            slab.resize(total);
+            std::vector<std::size_t> first(end - begin + 1, 0);
+            for (std::size_t i = begin; i < end; ++i)
+                first[i - begin + 1] = first[i - begin] + count[i];
+            tbb::parallel_for(
+                tbb::blocked_range<std::size_t>(begin, end, kChunk), [&](const auto& r) {
+                    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        std::size_t k = first[i - begin];
+                        new_samples(i, [&](float x, float y, const Batch::Target& t,
+                                           std::uint64_t key) {
+                            if (t.cell) t.cell->x = x, t.cell->y = y;
+                            slab.x[k] = x, slab.y[k] = y, slab.target[k] = t, slab.key[k] = key;
+                            slab.order[k] = std::uint32_t(k);
+                            ++k;
+                        });
+                    }
+                });
+            // Keys are distinct (one new sample per cell), so the order is the same every run.
+            tbb::parallel_sort(slab.order.begin(), slab.order.end(),
+                               [&](std::uint32_t a, std::uint32_t b) {
+                                   return slab.key[a] < slab.key[b];
+                               });
+            const std::size_t batch = remote ? kRemoteBatch : kShadeBatch;
+            const std::size_t batches = (total + batch - 1) / batch;
+            tbb::parallel_for(
+                tbb::blocked_range<std::size_t>(0, batches, 1),
+                [&](const auto& r) {
+                    for (std::size_t b = r.begin(); b != r.end(); ++b)
+                        shade_sorted(slab, b * batch, std::min(total, (b + 1) * batch), shade,
+                                     remote, csize,
+                                     [&, level](std::size_t n) { report(level, n); });
+                },
+                tbb::simple_partitioner());
+            guard.drain();
+            tbb::parallel_for(
+                tbb::blocked_range<std::size_t>(begin, end, kChunk), [&](const auto& r) {
+                    for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        slab.apply(first[i - begin], first[i - begin + 1], sum.data(),
+                                   result.samples_in_pixel.data());
+                });
+        };
+        for (std::size_t slab_begin = 0; slab_begin < next.size();) {
+            std::size_t slab_end = slab_begin, total = 0;
+            while (slab_end < next.size() && (total == 0 || total + count[slab_end] <= kSlab))
+                total += count[slab_end++];
+            shade_slab(slab_begin, slab_end, total);
+            slab_begin = slab_end;
+        }
         if (keep)
             for (std::size_t i = 0; i < next.size(); ++i)
                 depth[next[i]] = std::uint8_t(d + 1), offset[next[i]] = next_offset[i];

@@ -7,14 +7,24 @@
 // three children without its sample get one new sample each, so a region's sample is kept by
 // the child it fell in. Down to pixel size every region splits (subsampling: the coarse levels
 // are a quick look at the layout, and cost nothing, since their samples are kept); below it a
-// region splits when its sample and those of the eight regions around it at its level differ by
-// Mitchell's contrast (max - min) / (max + min) above a threshold in some colour channel, down
-// to the maximum samples per pixel. A pixel is the area-weighted average of its regions.
+// region splits, down to the maximum samples per pixel, when its sample and those of the eight
+// regions around it at its level differ by
+//   - error (the default): more than tolerance * 4^depth in some colour channel, that is, the
+//     region's share of its pixel's area (4^-depth) times the difference exceeds the tolerance:
+//     how far one sample for the region could leave its pixel off, in the units of the image
+//     (linear RGB), which is what an image's RMSE counts;
+//   - mitchell (the seed's rule): Mitchell's contrast (max - min) / (max + min) above a
+//     threshold in some channel, whatever the region's size. Being relative, it refines faint
+//     differences in the dark as much as strong ones in the light, and a sub-pixel region as
+//     readily as a pixel.
+// A pixel is the area-weighted average of its regions.
 //
 // Levels run one after another over the whole image, and a level's decisions read only samples
 // of finished levels, so refinement does not depend on tiles or threads. Sample positions come
 // from a hash of (seed, level, cell, dimension): the same image, bit for bit, for any thread
-// count.
+// count. Below pixel size a level's new samples are shaded in batches of neighbours on the image
+// (Morton order over the level's cells, so that a batch makes coherent packets however sparse
+// the split pixels lie) and added to their pixels afterwards, each pixel's in its own order.
 
 #include <cstdint>
 #include <functional>
@@ -25,23 +35,38 @@
 
 namespace pips {
 
+/// How a region below pixel size decides to split (see the file comment).
+enum class RefineRule {
+    /// The CS348b raytracer's rule after Mitchell: the contrast (max - min) / (max + min) of
+    /// the region's sample and its eight neighbours' above a threshold in some channel.
+    mitchell,
+    /// What the region can still be wrong by in its pixel: its share of the pixel's area times
+    /// the largest difference (max - min, any channel) among its sample and its eight
+    /// neighbours', above a tolerance.
+    error,
+};
+
 struct AdaptiveSettings {
     int width = 640;
     int height = 480;
     int spp_min = 1;  ///< samples every pixel gets: 1, 4, 16, 64, 256 or 1024
     int spp_max = 64; ///< samples no pixel exceeds: a power of 4 from spp_min up to 1024
-    Vec3 contrast{0.4f, 0.3f, 0.6f}; ///< split thresholds per channel, each in (0, 1]
+    RefineRule refine = RefineRule::error;
+    Vec3 contrast{0.4f, 0.3f, 0.6f}; ///< mitchell: split thresholds per channel, each in (0, 1]
+    float tolerance = 0.01f;         ///< error: split threshold, finite and above 0
     std::uint64_t seed = 0;
     int tile = 16; ///< cells per side of a parallel task (the image does not depend on it)
 };
 
 /// Throws pips::Error naming the first bad setting: a size below 1x1, spp_min or spp_max not a
-/// power of 4 in [1, 1024], spp_min > spp_max, a threshold outside (0, 1], a tile below 4.
+/// power of 4 in [1, 1024], spp_min > spp_max, a contrast threshold outside (0, 1], a tolerance
+/// not finite and above 0, a tile below 4.
 void check_adaptive_settings(const AdaptiveSettings& settings);
 
 /// Shades n samples at image positions (x[i], y[i]) (pixels; (0, 0) the top-left corner) into
-/// out[i]. Called from several threads at once on disjoint batches, each ordered in 4x4 pixel
-/// blocks so that consecutive samples make coherent camera packets. For a deterministic image
+/// out[i]. Called from several threads at once on disjoint batches, each ordered so that
+/// consecutive samples are neighbours on the image (4x4 blocks of cells down to pixel size,
+/// Morton order below) and make coherent camera packets. For a deterministic image
 /// the colour must depend on the position (and cell) only. `cell` is the side, in pixels, of
 /// the regions the batch's samples are taken for (one per region; all of a batch share it): the
 /// shader may filter what a sample sees over that much of the image (texture level of detail).
@@ -66,10 +91,21 @@ struct RemoteShade {
 /// preview, coarse to fine.
 using LevelImage = std::function<void(int level, int levels, const Image& image)>;
 
+/// Where a render stands, after a batch of samples: for progress reports.
+struct SamplingProgress {
+    int level = 0;  ///< the level being refined, 0 .. levels - 1
+    int levels = 0;
+    std::uint64_t samples = 0; ///< shaded so far, in all
+    /// The samples the whole render will have shaded: exact through the levels decided so far,
+    /// and for the levels still to decide, as if each split the same share of its regions as
+    /// the last one decided did (before any is, a quarter). Exact at the last level.
+    std::uint64_t expected = 0;
+    std::uint64_t rays = 0; ///< rays traced so far (filled by the renderer; the sampler's 0)
+};
+
 /// Called after each batch of samples, from the thread that shaded it (so possibly from several
-/// at once; for a batch shaded remotely, the thread that called its done): the level being refined
-/// and the samples shaded so far. For progress reports.
-using SampleProgress = std::function<void(int level, int levels, std::uint64_t samples)>;
+/// at once; for a batch shaded remotely, the thread that called its done).
+using SampleProgress = std::function<void(const SamplingProgress&)>;
 
 struct AdaptiveResult {
     Image image;                                 ///< RGB, area-weighted regions

@@ -112,7 +112,16 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
                                         std::chrono::steady_clock::now() - t0)
                                         .count());
     };
-    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level, progress,
+    // The sampler reports samples; the rays so far are the camera rays (one per sample) and the
+    // counters the batches shaded here have added (those of batches shaded elsewhere arrive
+    // after the last level).
+    const SampleProgress with_rays = [&](const SamplingProgress& p) {
+        SamplingProgress q = p;
+        q.rays = p.samples + shadow + reflection + refraction;
+        progress(q);
+    };
+    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level,
+                                            progress ? with_rays : SampleProgress{},
                                             settings.offload ? &settings.offload->remote : nullptr);
     if (settings.offload && settings.offload->counters) {
         const WaveCounters elsewhere = settings.offload->counters();

@@ -83,6 +83,8 @@ TEST_CASE("bad arguments: one line on stderr and exit 2", "[cli]") {
           "compare onlyone", "render test extra", "render --spp-min 16 --spp-max 4",
           "render --spp-min 2", "render --spp-max 4096", "render --contrast 0.4,0,0.6",
           "render --contrast 0.4,1.5,0.6", "render --contrast 0.4,0.3",
+          "render --refine contrast", "render --tolerance 0", "render --tolerance -1",
+          "render --tolerance nan",
           "render --reference no-such.exr", "render --preview x.gif"}) {
         const Result r = run_pips(args);
         INFO("pips " << args << " -> " << r.err);

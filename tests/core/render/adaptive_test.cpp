@@ -1,6 +1,7 @@
 // core/render/adaptive.h: the quadtree sampler against images whose right answers are known:
 // flat regions, one sharp edge, sub-pixel patterns, noise, and thread and tile independence.
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -62,12 +63,16 @@ TEST_CASE("flat images get exactly the minimum samples", "[render][adaptive]") {
 }
 
 TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][adaptive]") {
+    const RefineRule rule = GENERATE(RefineRule::error, RefineRule::mitchell);
+    INFO((rule == RefineRule::error ? "error" : "mitchell"));
     const int w = 48, h = 32;
     const float edge = 20.37f; // a vertical edge through pixel column 20
-    const AdaptiveResult r =
-        render_adaptive(settings(w, h, 1, 64), shader([&](float x, float) {
-                            return x < edge ? Vec3{1, 1, 1} : Vec3{0.05f, 0.05f, 0.05f};
-                        }));
+    AdaptiveSettings s = settings(w, h, 1, 64);
+    s.refine = rule;
+    const AdaptiveResult r = render_adaptive(s, shader([&](float x, float) {
+                                                 return x < edge ? Vec3{1, 1, 1}
+                                                                 : Vec3{0.05f, 0.05f, 0.05f};
+                                             }));
     pips::test::require_finite(r.image);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
@@ -88,10 +93,13 @@ TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][a
 }
 
 TEST_CASE("the maximum is never exceeded, and noise reaches it", "[render][adaptive]") {
+    const RefineRule rule = GENERATE(RefineRule::error, RefineRule::mitchell);
     for (int spp_max : {1, 4, 16, 64}) {
-        INFO("spp_max " << spp_max);
+        INFO("spp_max " << spp_max << (rule == RefineRule::error ? ", error" : ", mitchell"));
+        AdaptiveSettings s = settings(19, 13, 1, spp_max);
+        s.refine = rule;
         const AdaptiveResult r =
-            render_adaptive(settings(19, 13, 1, spp_max), shader([](float x, float y) {
+            render_adaptive(s, shader([](float x, float y) {
                                 const float v = hash_uniform(std::uint64_t(x * 4096.0f),
                                                              std::uint64_t(y * 4096.0f), 0, 0);
                                 return Vec3{v, v, v};
@@ -160,6 +168,7 @@ TEST_CASE("the image does not depend on threads or tiles", "[render][adaptive]")
         return Vec3{v, v * 0.5f, 1.0f - v};
     });
     AdaptiveSettings s = settings(61, 35, 1, 64);
+    s.refine = GENERATE(RefineRule::error, RefineRule::mitchell);
     s.seed = 7;
     auto render_with = [&](int threads, int tile) {
         s.tile = tile;
@@ -216,4 +225,64 @@ TEST_CASE("bad sampler settings are one clear error", "[render][adaptive][errors
     CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("(0, 1]"));
     s.contrast = {0.4f, std::nanf(""), 0.6f};
     CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("(0, 1]"));
+    s.contrast = {0.4f, 0.3f, 0.6f};
+    for (float bad : {0.0f, -0.01f, std::nanf(""), INFINITY}) {
+        s.tolerance = bad;
+        CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("tolerance"));
+    }
+}
+
+namespace {
+
+/// The most samples any pixel got.
+std::uint32_t most_samples(const AdaptiveResult& r) {
+    return *std::max_element(r.samples_in_pixel.begin(), r.samples_in_pixel.end());
+}
+
+/// A vertical edge through pixel column 10 between two greys.
+AdaptiveResult edge_between(float left, float right, RefineRule rule, float tolerance = 0.01f) {
+    AdaptiveSettings s = settings(24, 12, 1, 256);
+    s.refine = rule, s.tolerance = tolerance;
+    return render_adaptive(s, shader([=](float x, float) {
+                               const float v = x < 10.37f ? left : right;
+                               return Vec3{v, v, v};
+                           }));
+}
+
+} // namespace
+
+TEST_CASE("the error rule refines a region while its share of the pixel times the difference "
+          "around it exceeds the tolerance",
+          "[render][adaptive]") {
+    // A difference of 0.5: regions next to the edge split at depth 0 (0.5 > t), 1 (> 4t), 2
+    // (> 16t) and 3 (> 64t) while those limits stay below it; at depth 2 and below only the
+    // regions along the edge do, so the edge pixel stops short of a full grid there.
+    // t = 0.05: 0.05, 0.2, 0.8: depths 0 and 1 split, every quarter of the edge pixel: 16.
+    CHECK(most_samples(edge_between(0.25f, 0.75f, RefineRule::error, 0.05f)) == 16);
+    // t = 0.01: 0.01, 0.04, 0.16, 0.64: depth 2 splits too, so more than 16, at most 64.
+    const std::uint32_t at_001 = most_samples(edge_between(0.25f, 0.75f, RefineRule::error, 0.01f));
+    CHECK(at_001 > 16);
+    CHECK(at_001 <= 64);
+    // t = 0.005: 0.005, 0.02, 0.08, 0.32 (< 0.5): depth 3 splits, more than 64.
+    CHECK(most_samples(edge_between(0.25f, 0.75f, RefineRule::error, 0.005f)) > 64);
+    // t = 0.6: nothing splits, not even at pixel size.
+    CHECK(most_samples(edge_between(0.25f, 0.75f, RefineRule::error, 0.6f)) == 1);
+    // Pixels whose neighbourhoods hold one grey stay at one sample.
+    const AdaptiveResult r = edge_between(0.25f, 0.75f, RefineRule::error);
+    for (int y = 0; y < 12; ++y)
+        for (int x : {0, 7, 13, 23}) CHECK(samples_at(r, 24, x, y) == 1);
+}
+
+TEST_CASE("the error rule counts differences in the image's units, Mitchell's relative to their "
+          "brightness",
+          "[render][adaptive]") {
+    // In the dark, 0.010 against 0.020: Mitchell's contrast 1/3 is above the green threshold
+    // 0.3, so the seed's rule refines it; a difference of 0.01 moves no pixel by more than the
+    // tolerance 0.01, so the error rule leaves it.
+    CHECK(most_samples(edge_between(0.010f, 0.020f, RefineRule::mitchell)) > 1);
+    CHECK(most_samples(edge_between(0.010f, 0.020f, RefineRule::error)) == 1);
+    // In the light, 0.90 against 0.95: contrast 0.027, below every threshold, so the seed's rule
+    // leaves it; 0.05 splits pixels (> 0.01) and their quarters (> 0.04), not sixteenths (0.16).
+    CHECK(most_samples(edge_between(0.90f, 0.95f, RefineRule::mitchell)) == 1);
+    CHECK(most_samples(edge_between(0.90f, 0.95f, RefineRule::error)) == 16);
 }

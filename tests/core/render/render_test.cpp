@@ -30,11 +30,14 @@ RenderSettings small(int w, int h) {
 } // namespace
 
 TEST_CASE("the test scene matches its golden image", "[render]") {
-    // tests/data/golden_test_32x24.exr is `pips render test -W 32 -H 24 -o ...` (defaults:
-    // 1-64 spp, seed 0) from the commit that added it; re-make it so when shading changes on
-    // purpose. Tolerance: the EXR's half-float rounding, under 1e-3 RMSE.
+    // tests/data/golden_test_32x24.exr is `pips render test -W 32 -H 24 --refine mitchell -o
+    // ...` (1-64 spp, seed 0: the defaults of the commit that added it, when the seed's rule was
+    // the default); re-make it so when shading changes on purpose. Tolerance: the EXR's
+    // half-float rounding, under 1e-3 RMSE.
     const World world = scene::builtin_scene("test");
-    const Image image = render(world, small(32, 24));
+    RenderSettings seed_rule = small(32, 24);
+    seed_rule.sampling.refine = RefineRule::mitchell;
+    const Image image = render(world, seed_rule);
     test::require_finite(image);
     const Image golden = read_image(std::string(PIPS_TEST_DATA) + "/golden_test_32x24.exr");
     REQUIRE(golden.width == 32);
@@ -42,7 +45,7 @@ TEST_CASE("the test scene matches its golden image", "[render]") {
     INFO("rmse " << error);
     CHECK(error < 1e-3);
     // And the tolerance is tight enough to see a different image: another seed moves samples.
-    RenderSettings other = small(32, 24);
+    RenderSettings other = seed_rule;
     other.sampling.seed = 3;
     CHECK(rmse(render(world, other), golden) > 2 * error);
 }
