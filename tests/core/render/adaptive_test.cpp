@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -285,4 +286,56 @@ TEST_CASE("the error rule counts differences in the image's units, Mitchell's re
     // leaves it; 0.05 splits pixels (> 0.01) and their quarters (> 0.04), not sixteenths (0.16).
     CHECK(most_samples(edge_between(0.90f, 0.95f, RefineRule::mitchell)) == 1);
     CHECK(most_samples(edge_between(0.90f, 0.95f, RefineRule::error)) == 16);
+}
+
+TEST_CASE("batches shaded elsewhere, late and from other threads, give the same image",
+          "[render][adaptive]") {
+    // A RemoteShade that takes every other batch and shades it on another thread when the level
+    // drains, in reverse order: the image must be the local one, bit for bit (the sampler adds
+    // samples to their pixels after the level, each pixel's in its own order).
+    auto colour = [](float x, float y) {
+        const float r = std::hypot(x - 21.3f, y - 14.1f);
+        const float v = r < 9.0f ? 0.85f : (std::fmod(x * 0.7f + y, 5.0f) < 2.5f ? 0.3f : 0.1f);
+        return Vec3{v, 0.5f * v, 1.0f - v};
+    };
+    const ShadeSamples shade = shader(colour);
+    AdaptiveSettings s = settings(47, 29, 1, 64);
+    s.seed = 5;
+    const AdaptiveResult local = render_adaptive(s, shade);
+    struct Taken {
+        const float *x, *y;
+        std::size_t n;
+        Vec3* out;
+        std::function<void(bool)> done;
+    };
+    std::mutex m;
+    std::vector<Taken> taken;
+    std::size_t offered = 0;
+    RemoteShade remote;
+    remote.offer = [&](const float* x, const float* y, std::size_t n, float, Vec3* out,
+                       std::function<void(bool)> done) {
+        const std::lock_guard lock(m);
+        if (offered++ % 2 == 0) return false;
+        taken.push_back({x, y, n, out, std::move(done)});
+        return true;
+    };
+    remote.drain = [&] {
+        std::vector<Taken> now;
+        {
+            const std::lock_guard lock(m);
+            now.swap(taken);
+        }
+        std::thread worker([&] {
+            for (auto it = now.rbegin(); it != now.rend(); ++it) {
+                for (std::size_t i = 0; i < it->n; ++i) it->out[i] = colour(it->x[i], it->y[i]);
+                it->done(true);
+            }
+        });
+        worker.join();
+    };
+    const AdaptiveResult split = render_adaptive(s, shade, {}, {}, &remote);
+    CHECK(offered > 10);
+    CHECK(split.image.rgb == local.image.rgb);
+    CHECK(split.samples_in_pixel == local.samples_in_pixel);
+    CHECK(split.samples == local.samples);
 }
