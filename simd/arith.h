@@ -34,6 +34,9 @@ inline float abs(float a) {
 inline float sqrt(float a) {
     return std::sqrt(a);
 }
+inline float pow(float base, float exponent) {
+    return std::pow(base, exponent);
+}
 inline float copysign(float magnitude, float sign) {
     return std::copysign(magnitude, sign);
 }
@@ -109,6 +112,12 @@ inline xsimd::batch<float, A> abs(const xsimd::batch<float, A>& a) {
 template <class A>
 inline xsimd::batch<float, A> sqrt(const xsimd::batch<float, A>& a) {
     return xsimd::sqrt(a);
+}
+/// base^exponent for base > 0 (xsimd's, within a few ulp of std::pow; not bit for bit).
+template <class A>
+inline xsimd::batch<float, A> pow(const xsimd::batch<float, A>& base,
+                                  const xsimd::batch<float, A>& exponent) {
+    return xsimd::pow(base, exponent);
 }
 template <class A>
 inline xsimd::batch<float, A> copysign(const xsimd::batch<float, A>& magnitude,

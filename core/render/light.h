@@ -28,6 +28,23 @@ inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v
     return seen;
 }
 
+/// The same for K lanes, one light direction each (the normal and view may differ too);
+/// within a few ulp of the scalar phong (the packet pow is not std::pow), zero where the half
+/// vector faces away from the normal as there.
+template <int K>
+requires(K > 1) inline Vec3v<K> phong(const Material& m, const Vec3v<K>& n, const Vec3v<K>& l,
+                                      const Vec3v<K>& view, const Vec3& arriving) {
+    Vec3v<K> seen = Vec3v<K>(m.diffuse * arriving) * dot(n, l);
+    if (max_component(m.specular) <= 0.0f) return seen;
+    const vfloat<K> n_dot_h = dot(n, normalize(l + view));
+    const vbool<K> facing = n_dot_h > vfloat<K>(0.0f);
+    if (none(facing)) return seen;
+    // A positive base in every lane, so that pow sees no NaN; the facing mask drops the rest.
+    const vfloat<K> lobe = pow(select(facing, n_dot_h, vfloat<K>(1.0f)),
+                               vfloat<K>(std::max(1.0f, 128.0f * m.shininess)));
+    return seen + Vec3v<K>(m.specular * arriving) * select(facing, lobe, vfloat<K>(0.0f));
+}
+
 /// The point of an area light at (s, t) in [0, 1]^2.
 inline Vec3 area_point(const Light& light, float s, float t) {
     return light.position + light.edge_u * s + light.edge_v * t;
