@@ -51,8 +51,9 @@ struct RenderOptions {
     std::uint64_t seed = 0;
     int depth = 8;
     float cutoff = 1.0f / 256.0f;
-    int shadow_samples = 9;
-    int shadow_refine = 2;
+    std::string shadow_rule = "corners";
+    int shadow_samples = 0; ///< 0: the rule's default (shadow_defaults)
+    int shadow_refine = 0;  ///< 0: the rule's default
     std::string fresnel = "none";
     std::string texture_filter = "on";
     int threads = 0;
@@ -169,17 +170,26 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
     });
 }
 
+/// Area-light samples and refinement left unset take the rule's own defaults: 64 and 4 for
+/// corners, the seed tracer's 9 and 2 for seed (so `--shadow-rule seed` alone is the seed's
+/// rule exactly).
+void shadow_defaults(RenderOptions& o) {
+    const bool seed = o.shadow_rule == "seed";
+    if (o.shadow_samples == 0) o.shadow_samples = seed ? 9 : 64;
+    if (o.shadow_refine == 0) o.shadow_refine = seed ? 2 : 4;
+}
+
 /// What must be the same on every rank of an MPI render for the image to be rank 0's alone:
 /// the settings that shape it, the scene, and the packet width of the build.
 std::string settings_fingerprint(const RenderOptions& o, const std::string& scene) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "%s %dx%d spp %d-%d contrast %.9g,%.9g,%.9g seed %llu depth %d cutoff %.9g "
-                  "shadow %d/%d fresnel %s filter %s missing %s, %d-wide",
+                  "shadow %s %d/%d fresnel %s filter %s missing %s, %d-wide",
                   scene.c_str(), o.width, o.height, o.spp_min, o.spp_max, double(o.contrast[0]),
                   double(o.contrast[1]), double(o.contrast[2]), (unsigned long long)o.seed, o.depth,
-                  double(o.cutoff), o.shadow_samples, o.shadow_refine, o.fresnel.c_str(),
-                  o.texture_filter.c_str(), o.missing_textures.c_str(), W);
+                  double(o.cutoff), o.shadow_rule.c_str(), o.shadow_samples, o.shadow_refine,
+                  o.fresnel.c_str(), o.texture_filter.c_str(), o.missing_textures.c_str(), W);
     return buf;
 }
 
@@ -206,6 +216,7 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     }
     RenderSettings settings;
     if (o.spp > 0) o.spp_min = o.spp_max = o.spp;
+    shadow_defaults(o);
     settings.sampling.width = o.width;
     settings.sampling.height = o.height;
     settings.sampling.spp_min = o.spp_min;
@@ -217,6 +228,7 @@ int render_command(RenderOptions o, const std::shared_ptr<JobHandle>& job) {
     settings.cutoff = o.cutoff;
     settings.shadow_samples = o.shadow_samples;
     settings.shadow_refine = o.shadow_refine;
+    settings.shadow_rule = o.shadow_rule == "seed" ? ShadowRule::seed : ShadowRule::corners;
     settings.schlick = o.fresnel == "schlick";
     settings.filter_textures = o.texture_filter == "on";
     settings.aovs = o.aovs;
@@ -420,14 +432,21 @@ Run add_render(CLI::App& app) {
     cmd->add_option("--reference", o->reference,
                     "Print the RMSE and PSNR of the result against this image (same size)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--shadow-rule", o->shadow_rule,
+                    "Area lights: corners (rays to the light's corners and a few Sobol points "
+                    "find the penumbra, which alone gets the rest) or seed (a jittered grid, "
+                    "refined where its rays disagree)")
+        ->check(CLI::IsMember({"corners", "seed"}))
+        ->capture_default_str();
     cmd->add_option("--shadow-samples", o->shadow_samples,
-                    "Area lights: first shadow rays per point, on a jittered n x n grid (a square)")
-        ->check(square_up_to(1024))
-        ->capture_default_str();
+                    "Area lights, a square: corners: Sobol rays in the penumbra (default 64); "
+                    "seed: first rays, on a jittered n x n grid (default 9)")
+        ->check(square_up_to(1024));
     cmd->add_option("--shadow-refine", o->shadow_refine,
-                    "Area lights: in the penumbra, a grid this many times finer per side (1: off)")
-        ->check(integer_in(1, 8))
-        ->capture_default_str();
+                    "Area lights: corners: the first pass sends 1/R^2 of the samples with the 4 "
+                    "corners (default 4); seed: a grid R times finer in the penumbra (default "
+                    "2); 1: no refinement")
+        ->check(integer_in(1, 8));
     cmd->add_option("--fresnel", o->fresnel,
                     "Transparent surfaces: none (all refracts, as the seed) or schlick (Schlick's "
                     "Fresnel term sends part to the mirror ray)")

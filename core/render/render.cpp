@@ -72,7 +72,8 @@ void shade_batch(const World& world, const RenderSettings& settings, const float
     camera.reserve(n);
     for (std::size_t i = 0; i < n; ++i) camera.push(camera_rays<1>(world.camera, w, h, x[i], y[i]));
     WaveSettings ws{settings.max_depth, settings.cutoff, settings.shadow_samples,
-                    settings.shadow_refine, settings.schlick};
+                    settings.shadow_refine, settings.shadow_rule};
+    ws.schlick = settings.schlick;
     ws.log = settings.ray_log;
     if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
     shade_waves(world, camera, ws, out, counters);

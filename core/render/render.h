@@ -29,9 +29,11 @@ struct RenderSettings {
     AdaptiveSettings sampling;    ///< image size, samples per pixel, thresholds, seed
     int max_depth = 8;            ///< bounces (mirror or refraction) after the camera ray
     float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this everywhere
-    int shadow_samples = 9;       ///< area lights: first shadow rays per point (a square)
-    int shadow_refine = 2;        ///< penumbra: refine^2 times as many more; 1 turns it off
+    int shadow_samples = 64;      ///< area lights: shadow rays per point (WaveSettings)
+    int shadow_refine = 4;        ///< area lights: penumbra refinement; 1 turns it off
     bool schlick = false;         ///< Schlick's Fresnel term on transparent surfaces (WaveSettings)
+    /// How area lights spend the two above (WaveSettings); the seed's rule had 9 and 2.
+    ShadowRule shadow_rule = ShadowRule::corners;
     /// Filter texture lookups over each sample's share of the image (mip levels by ray cones);
     /// off: every lookup reads the finest level (point-sampled textures, aliasing left to the
     /// sampler).

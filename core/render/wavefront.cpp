@@ -1,12 +1,15 @@
 #include "core/render/wavefront.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "core/math/offset.h"
 #include "core/render/light.h"
+#include "core/render/light_points.h"
 #include "core/render/optics.h"
 #include "core/render/ray_log.h"
 #include "core/render/sample_hash.h"
@@ -185,10 +188,139 @@ void trace_area_rays(const World& world, bool transparent_scene, Scratch& sc, Ra
     sc.area_rays.clear(), sc.area_of.clear(), sc.area_seen.clear();
 }
 
-/// Soft shadows of area lights by the seed's adaptive rule (WaveSettings::shadow_samples): the
-/// light's intensity is shared out over the rays a point sends, each visible ray adding its
-/// Lambert and Phong terms toward its point of the light. A ray that is behind the shading
-/// point's surface or reaches the light's back counts as dark, not as disagreement.
+/// The scramble of an area point's Sobol set, hashed from the point itself (as the seed rule's
+/// jitter) so that it depends on neither batch nor thread.
+LightSeeds light_seeds(const AreaPoint& p) {
+    std::uint32_t bits[3];
+    std::memcpy(bits, &p.origin, sizeof bits);
+    const std::uint64_t key = std::uint64_t(bits[0]) << 32 | bits[1];
+    const std::uint64_t h = hash4(key, bits[2], p.light, 0x50b01);
+    return {std::uint32_t(h), std::uint32_t(h >> 32)};
+}
+
+/// The Lambert and Phong terms toward the light's point (s, t), shadows aside; zero behind the
+/// point's surface or toward the light's back (those rays see nothing).
+Vec3 area_term(const Light& light, const AreaPoint& p, const Vec3& front, float s, float t,
+               Vec3& to) {
+    to = area_point(light, s, t) - p.origin;
+    if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) return {0, 0, 0};
+    return phong(*p.material, p.normal, normalize_scaled(to), p.view, light.intensity);
+}
+
+/// The mean of an area point's unshadowed terms (area_term) over points [0, count) of its
+/// Sobol set, K at a time: what the rays to them would bring if none were blocked, with none
+/// traced.
+template <int K>
+Vec3 unshadowed_mean(const Light& light, const AreaPoint& p, std::uint32_t count) {
+    static constexpr std::array<float, 16> kLane = {0, 1, 2,  3,  4,  5,  6,  7,
+                                                    8, 9, 10, 11, 12, 13, 14, 15};
+    const vfloat<K> lane = vfloat<K>::load_unaligned(kLane.data());
+    const Vec3 front = cross_direction(light.edge_u, light.edge_v);
+    const Vec3v<K> position(light.position), u(light.edge_u), v(light.edge_v), origin(p.origin),
+        normal(p.normal), view(p.view), facing(front);
+    const LightSeeds seeds = light_seeds(p);
+    Vec3v<K> sum(Vec3{0, 0, 0});
+    for (std::uint32_t first = 0; first < count; first += K) {
+        const LightPoints<K> q = light_points<K>(first, seeds);
+        const Vec3v<K> to = (position + u * q.s + v * q.t) - origin;
+        const vbool<K> seen = (lane < vfloat<K>(float(count - first))) &
+                              (dot(normal, to) > vfloat<K>(0.0f)) &
+                              (dot(facing, to) < vfloat<K>(0.0f));
+        if (none(seen)) continue;
+        const Vec3v<K> term =
+            phong<K>(*p.material, normal, normalize_scaled(to), view, light.intensity);
+        sum += select(seen, term, Vec3v<K>(Vec3{0, 0, 0}));
+    }
+    return Vec3{reduce_add(sum.x), reduce_add(sum.y), reduce_add(sum.z)} / float(count);
+}
+
+/// Shadow rays toward Sobol points [first, last) of each listed area point's set, and with
+/// `corners` toward the light's 4 corners as well. Sobol rays count toward the point's estimate
+/// (area_rays_of); corner rays only test agreement (their terms are not summed, as the corners
+/// are no uniform sample), and a corner behind the point's surface or the light's back marks
+/// the point as disagreeing, since its visibility there says nothing.
+void push_sobol_rays(const World& world, Scratch& sc, const std::vector<std::uint32_t>& points,
+                     std::uint32_t first, std::uint32_t last, bool corners) {
+    for (const std::uint32_t a : points) {
+        const AreaPoint& p = sc.area_points[a];
+        const Light& light = world.lights[p.light];
+        const Vec3 front = cross_direction(light.edge_u, light.edge_v);
+        for (int c = 0; corners && c < 4 && !sc.area_differs[a]; ++c) {
+            const Vec3 to = area_point(light, float(c & 1), float(c >> 1)) - p.origin;
+            if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) {
+                sc.area_differs[a] = 1;
+                continue;
+            }
+            sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
+            sc.area_of.push_back(a);
+            sc.area_seen.push_back(Vec3{0, 0, 0});
+        }
+        const LightSeeds seeds = light_seeds(p);
+        for (std::uint32_t i = first; i < last; ++i) {
+            const LightPoint q = light_point(i, seeds);
+            Vec3 to;
+            const Vec3 seen = area_term(light, p, front, q.s, q.t, to);
+            sc.area_rays_of[a] += 1;
+            if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) continue;
+            sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
+            sc.area_of.push_back(a);
+            sc.area_seen.push_back(seen);
+        }
+    }
+}
+
+/// The corners rule (ShadowRule::corners). Seen from the shading point, an occluder's edge
+/// across the light is locally a straight line, so the part of the (convex) light it leaves in
+/// view is convex and holds the convex hull of every corner in view: where the 4 corners agree,
+/// the light is whole or gone, and where an edge starts to cover it or leaves the last of it
+/// (the rims of the penumbra, where jittered rays all agree by chance) a corner is the first to
+/// tell. The first pass traces the corners and the first N / R^2 points of the point's Sobol set
+/// (N = shadow_samples, R = shadow_refine), which catch an occluder smaller than the light that
+/// no corner sees. Where every ray brings the same light, all of it or none, the point is taken
+/// as fully lit, its N unshadowed terms averaged without rays (unshadowed_mean), or fully dark;
+/// elsewhere (the penumbra, transparent occluders whose insides the corners cannot judge, a
+/// light partly behind the point's surface) the set goes on to N points, each prefix a
+/// stratified net the later points complement. R = 1: N Sobol rays everywhere, no corners.
+void shade_area_corners(const World& world, const WaveSettings& settings, bool transparent_scene,
+                        Scratch& sc, const std::vector<std::uint32_t>& strong,
+                        const std::vector<std::uint32_t>& weak, Vec3* out, WaveCounters& counters) {
+    const std::uint32_t total =
+        std::uint32_t(std::clamp(settings.shadow_samples, 1, int(kMaxLightPoints)));
+    const std::uint32_t refine = std::uint32_t(std::max(1, settings.shadow_refine));
+    const bool corners = refine > 1;
+    const std::uint32_t first = corners ? total / (refine * refine) : total;
+    // The weak points' single rays go in the same stream as the first pass.
+    push_area_rays(world, sc, weak, 1, 0);
+    push_sobol_rays(world, sc, strong, 0, first, corners);
+    trace_area_rays(world, transparent_scene, sc, settings.log, counters);
+    std::vector<std::uint32_t> penumbra;
+    for (const std::uint32_t a : strong) {
+        const Vec3 through = sc.area_first[a];
+        const bool dark = max_component(through) <= 0.0f;
+        const bool lit = through.x == 1.0f && through.y == 1.0f && through.z == 1.0f;
+        if (!corners || sc.area_differs[a] || !(dark || lit)) {
+            penumbra.push_back(a);
+        } else if (lit) {
+            const AreaPoint& p = sc.area_points[a];
+            out[p.owner] += p.weight * unshadowed_mean<W>(world.lights[p.light], p, total);
+        }
+    }
+    if (corners && !penumbra.empty()) {
+        push_sobol_rays(world, sc, penumbra, first, total, false);
+        trace_area_rays(world, transparent_scene, sc, settings.log, counters);
+    }
+    for (const std::vector<std::uint32_t>* points : {&std::as_const(penumbra), &weak})
+        for (const std::uint32_t a : *points) {
+            const AreaPoint& p = sc.area_points[a];
+            out[p.owner] += p.weight * sc.area_sum[a] / float(sc.area_rays_of[a]);
+        }
+}
+
+/// Soft shadows of area lights by the seed's adaptive rule (WaveSettings::shadow_samples), or
+/// by the corners rule (shade_area_corners): the light's intensity is shared out over the rays a
+/// point sends, each visible ray adding its Lambert and Phong terms toward its point of the
+/// light. A ray that is behind the shading point's surface or reaches the light's back counts as
+/// dark, not as disagreement.
 void shade_area_lights(const World& world, const WaveSettings& settings, bool transparent_scene,
                        Scratch& sc, Vec3* out, WaveCounters& counters) {
     const std::size_t count = sc.area_points.size();
@@ -199,13 +331,17 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
     sc.area_rays_of.assign(count, 0);
     sc.area_first.assign(count, Vec3{-1, -1, -1}); // no ray traced yet
     sc.area_differs.assign(count, 0);
-    // Points seen with a full weight get the seed's rule; those far down a path (seen through
+    // Points seen with a full weight get the rule; those far down a path (seen through
     // reflections and refractions at a weight below kWeakPath) one jittered ray over the whole
     // light, as they barely show.
     std::vector<std::uint32_t> strong, weak;
     for (std::size_t a = 0; a < count; ++a)
         (max_component(sc.area_points[a].weight) >= kWeakPath ? strong : weak)
             .push_back(std::uint32_t(a));
+    if (settings.shadow_rule == ShadowRule::corners) {
+        shade_area_corners(world, settings, transparent_scene, sc, strong, weak, out, counters);
+        return;
+    }
     push_area_rays(world, sc, strong, n, 0);
     push_area_rays(world, sc, weak, 1, 0);
     std::vector<std::uint32_t> traced(count);

@@ -20,16 +20,29 @@ struct WaveCounters {
     std::uint64_t refraction = 0;
 };
 
+/// How area lights choose their shadow rays (WaveSettings::shadow_rule).
+enum class ShadowRule : std::uint8_t {
+    seed,    ///< jittered n x n grid, a finer grid where it disagrees (the seed tracer's)
+    corners, ///< the light's corners decide; a scrambled Sobol set where they disagree
+};
+
 struct WaveSettings {
     int max_depth = 8;            ///< bounces (reflection or refraction) after the camera ray
     float cutoff = 1.0f / 256.0f; ///< no secondary ray whose weight is below this in every channel
-    /// Area lights, the seed's rule: shadow rays to jittered points of an n x n grid over the
-    /// light (n * n = shadow_samples, a square); where they disagree (penumbra), refine^2 times
-    /// as many more on a grid refine times as fine. 9 and 2: 9 rays in full light or shadow,
-    /// 9 + 36 = 45 in the penumbra; refine 1 turns the refinement off. Points seen at a path
-    /// weight below 1/4 in every channel (deep in reflections and refractions) send one ray.
-    int shadow_samples = 9;
-    int shadow_refine = 2;
+    /// Area lights. The seed's rule (shadow_rule seed, with 9 and 2 as the seed tracer had
+    /// them): shadow rays to jittered points of an n x n grid over the light (n * n =
+    /// shadow_samples, a square); where they disagree (penumbra), refine^2 times as many more on
+    /// a grid refine times as fine. 9 and 2: 9 rays in full light or shadow, 9 + 36 = 45 in the
+    /// penumbra; refine 1 turns the refinement off. The corners rule (the default): rays to the
+    /// light's 4 corners and to the first shadow_samples / refine^2 points of a scrambled Sobol
+    /// set; where all bring the same light the point is fully lit (its terms averaged over
+    /// shadow_samples points with no rays) or dark, else it gets shadow_samples Sobol rays in
+    /// all. 64 and 4: 8 rays in full light or shadow, 68 in the penumbra; refine 1: 64 Sobol
+    /// rays everywhere. Points seen at a path weight below 1/4 in every channel (deep in
+    /// reflections and refractions) send one ray under either rule.
+    int shadow_samples = 64;
+    int shadow_refine = 4;
+    ShadowRule shadow_rule = ShadowRule::corners;
     /// Split a transparent surface's weight between the refracted and the mirror ray by
     /// Schlick's Fresnel term; off (the seed's look): all of it refracts, barring total internal
     /// reflection.

@@ -192,7 +192,7 @@ TEST_CASE("area lights: 9 shadow rays in full light or shadow, 45 in the penumbr
         rays.push(Ray{{x, 1, 0.1f}, {0, -1, 0}, 0.0f, kInf});
         Vec3 out;
         WaveCounters c;
-        shade_waves(world, rays, {0, 0.0f, samples, refine}, &out, c);
+        shade_waves(world, rays, {0, 0.0f, samples, refine, ShadowRule::seed}, &out, c);
         return std::pair{out.x, c.shadow};
     };
     const auto [lit, lit_rays] = shade_at(-2.0f, 9, 2);
@@ -254,7 +254,7 @@ TEST_CASE("area light shadows pass transparent surfaces attenuated and tinted",
         rays.push(Ray{{0.013f, 1, 0.011f}, {0, -1, 0}, 0.0f, kInf});
         Vec3 out;
         WaveCounters c;
-        shade_waves(world, rays, {0, 0.0f, 9, 2}, &out, c);
+        shade_waves(world, rays, {0, 0.0f, 9, 2, ShadowRule::seed}, &out, c);
         return std::pair{out, c.shadow};
     };
     const auto [clear, clear_rays] = shade(1.0f, {1, 1, 1}, true);
