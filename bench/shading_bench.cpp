@@ -1,5 +1,5 @@
 // Shading: wave shading throughput with texture maps off and on (a diffuse map and a bump map on a
-// card-sized mesh), and area-light soft shadows, the seed's adaptive rule against fixed ray
+// card-sized mesh), and area-light soft shadows, the corners and the seed's rules against fixed ray
 // counts, each with its error against a 1024-ray reference on a penumbra scene.
 //
 // Each benchmark checks its result before timing: the textured frame agrees with the one-ray
@@ -158,28 +158,31 @@ struct ShadowRun {
     std::uint64_t shadow_rays = 0;
 };
 
-ShadowRun shadow_run(const World& world, const RayStream& rays, int samples, int refine) {
+ShadowRun shadow_run(const World& world, const RayStream& rays, int samples, int refine,
+                     ShadowRule rule) {
     std::vector<Vec3> out(rays.size());
     WaveCounters c;
-    shade_waves(world, rays, {0, 1.0f, samples, refine}, out.data(), c);
+    shade_waves(world, rays, {0, 1.0f, samples, refine, rule}, out.data(), c);
     return {to_image(out), c.shadow};
 }
 
 const Image& penumbra_reference() {
     static const Image reference = [] {
         const World world = penumbra_world();
-        return shadow_run(world, pixel_rays(world.camera), 1024, 1).image;
+        return shadow_run(world, pixel_rays(world.camera), 1024, 1, ShadowRule::seed).image;
     }();
     return reference;
 }
 
-/// range(0): first rays per point (a square), range(1): refinement (1: fixed count).
+/// range(0): shadow samples (a square), range(1): refinement (1: fixed count), range(2): the
+/// rule (0: seed, 1: corners); WaveSettings::shadow_samples says what the first two mean.
 void BM_area_shadows(benchmark::State& state) {
     const int samples = int(state.range(0)), refine = int(state.range(1));
+    const ShadowRule rule = state.range(2) ? ShadowRule::corners : ShadowRule::seed;
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     const World world = penumbra_world();
     const RayStream rays = pixel_rays(world.camera);
-    const ShadowRun check = shadow_run(world, rays, samples, refine);
+    const ShadowRun check = shadow_run(world, rays, samples, refine, rule);
     const Image& reference = penumbra_reference();
     const float* lit = check.image.pixel(2, kHeight / 2);
     if (lit[0] <= 0.0f || check.shadow_rays == 0) {
@@ -187,7 +190,7 @@ void BM_area_shadows(benchmark::State& state) {
         return;
     }
     for (auto _ : state) {
-        ShadowRun r = shadow_run(world, rays, samples, refine);
+        ShadowRun r = shadow_run(world, rays, samples, refine, rule);
         benchmark::DoNotOptimize(r.image.rgb.data());
     }
     state.counters["rmse"] = rmse(check.image, reference);
@@ -201,10 +204,12 @@ void BM_area_shadows(benchmark::State& state) {
 BENCHMARK(BM_shade_card)->Name("shading/card/maps")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_area_shadows)
-    ->Name("shading/area_shadows/samples_refine")
-    ->Args({9, 2})  // the seed's rule: 9, and 36 more in the penumbra
-    ->Args({16, 2}) // 16, and 64 more
-    ->Args({36, 1}) // fixed 36
-    ->Args({49, 1}) // fixed 49 (the nearest square to the seed's 45)
-    ->Args({9, 1})  // fixed 9
+    ->Name("shading/area_shadows/samples_refine_rule")
+    ->Args({64, 4, 1}) // the corners rule (the default): corners and 4, 64 in the penumbra
+    ->Args({64, 8, 1}) // corners and 1, 64 in the penumbra
+    ->Args({9, 2, 0})  // the seed's rule: 9, and 36 more in the penumbra
+    ->Args({16, 2, 0}) // 16, and 64 more
+    ->Args({36, 1, 0}) // fixed 36
+    ->Args({49, 1, 0}) // fixed 49 (the nearest square to the seed's 45)
+    ->Args({9, 1, 0})  // fixed 9
     ->Unit(benchmark::kMillisecond);
