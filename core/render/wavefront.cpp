@@ -29,7 +29,7 @@ inline Vec3 filter_colour(const Material& m) {
 }
 
 /// Area lights: shading points whose path weight is below this in every channel send one shadow
-/// ray instead of the seed's 9 (or 45); see shade_area_lights.
+/// ray instead of the rule's 8 or 68 (corners) or 9 or 45 (seed); see shade_area_lights.
 constexpr float kWeakPath = 0.25f;
 
 /// A wave's rays: the ray, which sample it belongs to, and the weight the sample sees it with.
