@@ -186,6 +186,40 @@ TEST_CASE("render's adaptive sampler from the command line", "[cli][render]") {
     CHECK_FALSE(fs::exists(tmp("four.exr")));
 }
 
+namespace {
+
+/// The shadow rays of a --stats-json file (its "shadow" count).
+long long shadow_rays_of(const std::string& stats) {
+    std::ifstream in(tmp(stats));
+    std::stringstream json;
+    json << in.rdbuf();
+    const std::size_t at = json.str().find("\"shadow\": ");
+    return at == std::string::npos ? -1 : std::stoll(json.str().substr(at + 10));
+}
+
+} // namespace
+
+TEST_CASE("render's shadow rules from the command line", "[cli][render][area]") {
+    // twocards has an area light. --shadow-rule seed alone is the seed's rule with its own
+    // defaults, 9 and 2; the default is the corners rule with 64 and 4.
+    const std::string base = "render twocards -W 32 -H 24 --spp 1 -q ";
+    REQUIRE(run_pips(base + "-o corners.exr --stats-json corners.json").code == 0);
+    REQUIRE(run_pips(base + "--shadow-rule corners --shadow-samples 64 --shadow-refine 4 "
+                            "-o corners64.exr --stats-json corners64.json")
+                .code == 0);
+    REQUIRE(run_pips(base + "--shadow-rule seed -o seed.exr --stats-json seed.json").code == 0);
+    REQUIRE(run_pips(base + "--shadow-rule seed --shadow-samples 9 --shadow-refine 2 "
+                            "-o seed9.exr --stats-json seed9.json")
+                .code == 0);
+    CHECK(run_pips("compare corners.exr corners64.exr").out == "rmse 0\npsnr inf dB\n");
+    CHECK(run_pips("compare seed.exr seed9.exr").out == "rmse 0\npsnr inf dB\n");
+    CHECK(shadow_rays_of("corners.json") == shadow_rays_of("corners64.json"));
+    CHECK(shadow_rays_of("seed.json") == shadow_rays_of("seed9.json"));
+    CHECK(shadow_rays_of("corners.json") > 0);
+    CHECK(shadow_rays_of("seed.json") != shadow_rays_of("corners.json"));
+    CHECK(run_pips("compare corners.exr seed.exr").out != "rmse 0\npsnr inf dB\n");
+}
+
 TEST_CASE("render takes an .iv scene file", "[cli][render]") {
     {
         std::ofstream(tmp("room.iv")) << "#Inventor V2.1 ascii\n"
