@@ -68,10 +68,12 @@ constexpr LightPoint light_point(std::uint32_t i, LightSeeds seeds) {
 }
 
 namespace detail {
-/// reverse_bits(sobol_second(i)) for every i below kMaxLightPoints.
-inline constexpr std::array<std::uint32_t, kMaxLightPoints> kSobolSecondReversed = [] {
-    std::array<std::uint32_t, kMaxLightPoints> r{};
-    for (std::uint32_t i = 0; i < kMaxLightPoints; ++i) r[i] = reverse_bits(sobol_second(i));
+/// reverse_bits(sobol_second(i)) for every i below kMaxLightPoints and a packet beyond, so that
+/// a packet starting anywhere below kMaxLightPoints can be read whole (its tail masked off).
+inline constexpr std::uint32_t kSobolTable = kMaxLightPoints + 16;
+inline constexpr std::array<std::uint32_t, kSobolTable> kSobolSecondReversed = [] {
+    std::array<std::uint32_t, kSobolTable> r{};
+    for (std::uint32_t i = 0; i < kSobolTable; ++i) r[i] = reverse_bits(sobol_second(i));
     return r;
 }();
 inline constexpr std::array<std::uint32_t, 16> kLaneIndex = {0, 1, 2,  3,  4,  5,  6,  7,
@@ -79,7 +81,7 @@ inline constexpr std::array<std::uint32_t, 16> kLaneIndex = {0, 1, 2,  3,  4,  5
 } // namespace detail
 
 /// Points first .. first + K - 1 of the scrambled set, lane by lane light_point's, bit for bit;
-/// first + K must not pass kMaxLightPoints.
+/// first must be below kMaxLightPoints.
 template <int K>
 struct LightPoints {
     vfloat<K> s, t;

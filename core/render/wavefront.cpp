@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -198,47 +199,60 @@ LightSeeds light_seeds(const AreaPoint& p) {
     return {std::uint32_t(h), std::uint32_t(h >> 32)};
 }
 
-/// The Lambert and Phong terms toward the light's point (s, t), shadows aside; zero behind the
-/// point's surface or toward the light's back (those rays see nothing).
-Vec3 area_term(const Light& light, const AreaPoint& p, const Vec3& front, float s, float t,
-               Vec3& to) {
-    to = area_point(light, s, t) - p.origin;
-    if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) return {0, 0, 0};
-    return phong(*p.material, p.normal, normalize_scaled(to), p.view, light.intensity);
-}
+/// An area point's view of its light, broadcast to K lanes: its Sobol points K at a time.
+template <int K>
+struct AreaLanes {
+    Vec3v<K> position, u, v, origin, normal, view, front;
+    const Material* material;
+    Vec3 intensity;
+    LightSeeds seeds;
 
-/// The mean of an area point's unshadowed terms (area_term) over points [0, count) of its
-/// Sobol set, K at a time: what the rays to them would bring if none were blocked, with none
-/// traced.
+    AreaLanes(const Light& light, const AreaPoint& p)
+        : position(light.position), u(light.edge_u), v(light.edge_v), origin(p.origin),
+          normal(p.normal), view(p.view),
+          // Only its sign is used: the direction, which does not overflow for huge lights.
+          front(cross_direction(light.edge_u, light.edge_v)), material(p.material),
+          intensity(light.intensity), seeds(light_seeds(p)) {}
+
+    /// Points base .. base + K - 1 of the set: the segments to them (`to`), their Lambert and
+    /// Phong terms (`seen`, shadows aside), and the lanes below `end` whose point is in front of
+    /// the shading point's surface and sees the light's front (the others see nothing).
+    vbool<K> terms(std::uint32_t base, std::uint32_t end, Vec3v<K>& to, Vec3v<K>& seen) const {
+        static constexpr std::array<float, 16> kLane = {0, 1, 2,  3,  4,  5,  6,  7,
+                                                        8, 9, 10, 11, 12, 13, 14, 15};
+        const LightPoints<K> q = light_points<K>(base, seeds);
+        to = (position + u * q.s + v * q.t) - origin;
+        const vfloat<K> zero(0.0f);
+        const vbool<K> lit =
+            (vfloat<K>::load_unaligned(kLane.data()) < vfloat<K>(float(end - base))) &
+            (dot(normal, to) > zero) & (dot(front, to) < zero);
+        seen = Vec3v<K>(Vec3{0, 0, 0});
+        if (any(lit))
+            seen = select(lit, phong<K>(*material, normal, normalize_scaled(to), view, intensity),
+                          seen);
+        return lit;
+    }
+};
+
+/// The mean of an area point's unshadowed terms over points [0, count) of its Sobol set, K at
+/// a time: what the rays to them would bring if none were blocked, with none traced.
 template <int K>
 Vec3 unshadowed_mean(const Light& light, const AreaPoint& p, std::uint32_t count) {
-    static constexpr std::array<float, 16> kLane = {0, 1, 2,  3,  4,  5,  6,  7,
-                                                    8, 9, 10, 11, 12, 13, 14, 15};
-    const vfloat<K> lane = vfloat<K>::load_unaligned(kLane.data());
-    const Vec3 front = cross_direction(light.edge_u, light.edge_v);
-    const Vec3v<K> position(light.position), u(light.edge_u), v(light.edge_v), origin(p.origin),
-        normal(p.normal), view(p.view), facing(front);
-    const LightSeeds seeds = light_seeds(p);
-    Vec3v<K> sum(Vec3{0, 0, 0});
-    for (std::uint32_t first = 0; first < count; first += K) {
-        const LightPoints<K> q = light_points<K>(first, seeds);
-        const Vec3v<K> to = (position + u * q.s + v * q.t) - origin;
-        const vbool<K> seen = (lane < vfloat<K>(float(count - first))) &
-                              (dot(normal, to) > vfloat<K>(0.0f)) &
-                              (dot(facing, to) < vfloat<K>(0.0f));
-        if (none(seen)) continue;
-        const Vec3v<K> term =
-            phong<K>(*p.material, normal, normalize_scaled(to), view, light.intensity);
-        sum += select(seen, term, Vec3v<K>(Vec3{0, 0, 0}));
+    const AreaLanes<K> lanes(light, p);
+    Vec3v<K> sum(Vec3{0, 0, 0}), to, seen;
+    for (std::uint32_t base = 0; base < count; base += K) {
+        lanes.terms(base, count, to, seen);
+        sum += seen;
     }
     return Vec3{reduce_add(sum.x), reduce_add(sum.y), reduce_add(sum.z)} / float(count);
 }
 
-/// Shadow rays toward Sobol points [first, last) of each listed area point's set, and with
-/// `corners` toward the light's 4 corners as well. Sobol rays count toward the point's estimate
-/// (area_rays_of); corner rays only test agreement (their terms are not summed, as the corners
-/// are no uniform sample), and a corner behind the point's surface or the light's back marks
-/// the point as disagreeing, since its visibility there says nothing.
+/// Shadow rays toward Sobol points [first, last) of each listed area point's set (W at a time),
+/// and with `corners` toward the light's 4 corners as well. Sobol rays count toward the point's
+/// estimate (area_rays_of), those that see nothing too; corner rays only test agreement (their
+/// terms are not summed, as the corners are no uniform sample), and a corner behind the point's
+/// surface or the light's back marks the point as disagreeing, since its visibility there says
+/// nothing.
 void push_sobol_rays(const World& world, Scratch& sc, const std::vector<std::uint32_t>& points,
                      std::uint32_t first, std::uint32_t last, bool corners) {
     for (const std::uint32_t a : points) {
@@ -255,16 +269,18 @@ void push_sobol_rays(const World& world, Scratch& sc, const std::vector<std::uin
             sc.area_of.push_back(a);
             sc.area_seen.push_back(Vec3{0, 0, 0});
         }
-        const LightSeeds seeds = light_seeds(p);
-        for (std::uint32_t i = first; i < last; ++i) {
-            const LightPoint q = light_point(i, seeds);
-            Vec3 to;
-            const Vec3 seen = area_term(light, p, front, q.s, q.t, to);
-            sc.area_rays_of[a] += 1;
-            if (dot(p.normal, to) <= 0.0f || dot(front, to) >= 0.0f) continue;
-            sc.area_rays.push(Ray{p.origin, to, 0.0f, 1.0f - 1e-4f});
-            sc.area_of.push_back(a);
-            sc.area_seen.push_back(seen);
+        if (first >= last) continue;
+        sc.area_rays_of[a] += last - first;
+        const AreaLanes<W> lanes(light, p);
+        Vec3v<W> to, seen;
+        for (std::uint32_t base = first; base < last; base += W) {
+            for (std::uint32_t bits = movemask(lanes.terms(base, last, to, seen)); bits != 0;
+                 bits &= bits - 1) {
+                const int i = std::countr_zero(bits);
+                sc.area_rays.push(Ray{p.origin, lane(to, i), 0.0f, 1.0f - 1e-4f});
+                sc.area_of.push_back(a);
+                sc.area_seen.push_back(lane(seen, i));
+            }
         }
     }
 }

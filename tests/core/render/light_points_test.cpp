@@ -81,7 +81,9 @@ TEST_CASE("the scramble makes each point uniform over the light", "[render][ligh
 TEST_CASE("the packet points are the scalar ones, bit for bit", "[render][light][sobol]") {
     const LightSeeds seeds[] = {{0, 0}, {1, 0xffffffffu}, {0x1234567u, 0x89abcdefu}};
     for (const LightSeeds& s : seeds)
-        for (std::uint32_t first = 0; first + W <= kMaxLightPoints; first += W) {
+        // Every start a packet may have, up to the last point (its tail past the set's end is
+        // read too, and masked off by the caller).
+        for (std::uint32_t first = 0; first < kMaxLightPoints; first += 3) {
             const LightPoints<W> p = light_points<W>(first, s);
             float ps[W], pt[W];
             p.s.store_unaligned(ps), p.t.store_unaligned(pt);
