@@ -210,7 +210,7 @@ def provenance(pips):
                 if m:
                     build[m.group(1)] = m.group(2).strip()
     p["build"] = build
-    cpu, flags = "unknown", ""
+    cpu, flags, family, model = "unknown", "", "", ""
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
@@ -218,8 +218,16 @@ def provenance(pips):
                     cpu = line.split(":", 1)[1].strip()
                 if line.startswith("flags") and not flags:
                     flags = line.split(":", 1)[1]
+                # Virtual machines often name the CPU only "AMD EPYC": family and model tell
+                # its generation (AMD family 23: Zen 1 and 2, 25: Zen 3 and 4, 26: Zen 5).
+                if line.startswith("cpu family") and not family:
+                    family = line.split(":", 1)[1].strip()
+                if line.startswith("model\t") and not model:
+                    model = line.split(":", 1)[1].strip()
     except OSError:
         pass
+    if family:
+        cpu += f" (family {family} model {model})"
     p["cpu"] = cpu
     p["cores"] = os.cpu_count()
     p["avx512f"] = "avx512f" in flags.split()
