@@ -12,8 +12,9 @@ std::string progress_text(const SamplingProgress& p, double elapsed) {
     if (expected > 0)
         n += std::snprintf(buf + n, sizeof buf - std::size_t(n), ", %3.0f%%",
                            100.0 * double(p.samples) / double(expected));
-    n += std::snprintf(buf + n, sizeof buf - std::size_t(n), ", %.2fM samples, %.2f Mrays/s, %.1f s",
-                       double(p.samples) * 1e-6, rate * 1e-6, elapsed);
+    n +=
+        std::snprintf(buf + n, sizeof buf - std::size_t(n), ", %.2fM samples, %.2f Mrays/s, %.1f s",
+                      double(p.samples) * 1e-6, rate * 1e-6, elapsed);
     if (p.samples > 0 && expected > p.samples)
         std::snprintf(buf + n, sizeof buf - std::size_t(n), ", %.1f s left",
                       elapsed * double(expected - p.samples) / double(p.samples));

@@ -154,9 +154,9 @@ std::string settings_fingerprint(const RenderOptions& o, const std::string& scen
                   "depth %d cutoff %.9g shadow %s %d/%d fresnel %s filter %s missing %s, %d-wide",
                   scene.c_str(), o.width, o.height, o.spp_min, o.spp_max, o.refine.c_str(),
                   double(o.tolerance), double(o.contrast[0]), double(o.contrast[1]),
-                  double(o.contrast[2]), (unsigned long long)o.seed, o.depth,
-                  double(o.cutoff), o.shadow_rule.c_str(), o.shadow_samples, o.shadow_refine,
-                  o.fresnel.c_str(), o.texture_filter.c_str(), o.missing_textures.c_str(), W);
+                  double(o.contrast[2]), (unsigned long long)o.seed, o.depth, double(o.cutoff),
+                  o.shadow_rule.c_str(), o.shadow_samples, o.shadow_refine, o.fresnel.c_str(),
+                  o.texture_filter.c_str(), o.missing_textures.c_str(), W);
     return buf;
 }
 

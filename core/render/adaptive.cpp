@@ -532,37 +532,37 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                         const std::uint64_t gy =
                             std::uint64_t(py) * std::uint64_t(cside) + std::uint64_t(cy);
                         const std::uint64_t cell_key = gy << 32 | gx;
-                        const float x = jitter(float(px) + float(cx) * csize, csize,
-                                               hash_uniform(s.seed, std::uint64_t(level), cell_key, 0));
-                        const float y = jitter(float(py) + float(cy) * csize, csize,
-                                               hash_uniform(s.seed, std::uint64_t(level), cell_key, 1));
+                        const float x =
+                            jitter(float(px) + float(cx) * csize, csize,
+                                   hash_uniform(s.seed, std::uint64_t(level), cell_key, 0));
+                        const float y =
+                            jitter(float(py) + float(cy) * csize, csize,
+                                   hash_uniform(s.seed, std::uint64_t(level), cell_key, 1));
                         sink(x, y, Batch::Target{c, p, weight, parent.colour}, morton(gx, gy));
                     }
                 }
         };
         // The next depth's grids: each child repeats its parent until its own sample arrives.
         if (keep)
-            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
-                              [&](const auto& r) {
-                                  for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                      copy_down(&arena[d][offset[next[i]]],
-                                                &arena[d + 1][next_offset[i]], side);
-                              });
+            tbb::parallel_for(
+                tbb::blocked_range<std::size_t>(0, next.size(), kChunk), [&](const auto& r) {
+                    for (std::size_t i = r.begin(); i != r.end(); ++i)
+                        copy_down(&arena[d][offset[next[i]]], &arena[d + 1][next_offset[i]], side);
+                });
         // The level's samples go in slabs of whole pixels (bounding the memory they take),
         // shaded in batches of neighbours on the image (Morton order across the slab) so that
         // a batch makes coherent packets however sparse the split pixels are, then added to
         // their pixels' sums pixel by pixel, each in its own order: the image does not depend
         // on batches, threads or ranks.
         std::vector<std::uint32_t> count(next.size());
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, next.size(), kChunk),
-                          [&](const auto& r) {
-                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                                  std::uint32_t k = 0;
-                                  new_samples(i, [&](float, float, const Batch::Target&,
-                                                     std::uint64_t) { ++k; });
-                                  count[i] = k;
-                              }
-                          });
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, next.size(), kChunk), [&](const auto& r) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    std::uint32_t k = 0;
+                    new_samples(i, [&](float, float, const Batch::Target&, std::uint64_t) { ++k; });
+                    count[i] = k;
+                }
+            });
         {
             std::uint64_t level_samples = 0;
             for (const std::uint32_t k : count) level_samples += k;
@@ -582,20 +582,19 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 tbb::blocked_range<std::size_t>(begin, end, kChunk), [&](const auto& r) {
                     for (std::size_t i = r.begin(); i != r.end(); ++i) {
                         std::size_t k = first[i - begin];
-                        new_samples(i, [&](float x, float y, const Batch::Target& t,
-                                           std::uint64_t key) {
-                            if (t.cell) t.cell->x = x, t.cell->y = y;
-                            slab.x[k] = x, slab.y[k] = y, slab.target[k] = t, slab.key[k] = key;
-                            slab.order[k] = std::uint32_t(k);
-                            ++k;
-                        });
+                        new_samples(
+                            i, [&](float x, float y, const Batch::Target& t, std::uint64_t key) {
+                                if (t.cell) t.cell->x = x, t.cell->y = y;
+                                slab.x[k] = x, slab.y[k] = y, slab.target[k] = t, slab.key[k] = key;
+                                slab.order[k] = std::uint32_t(k);
+                                ++k;
+                            });
                     }
                 });
             // Keys are distinct (one new sample per cell), so the order is the same every run.
-            tbb::parallel_sort(slab.order.begin(), slab.order.end(),
-                               [&](std::uint32_t a, std::uint32_t b) {
-                                   return slab.key[a] < slab.key[b];
-                               });
+            tbb::parallel_sort(
+                slab.order.begin(), slab.order.end(),
+                [&](std::uint32_t a, std::uint32_t b) { return slab.key[a] < slab.key[b]; });
             const std::size_t batch = remote ? kRemoteBatch : kShadeBatch;
             const std::size_t batches = (total + batch - 1) / batch;
             tbb::parallel_for(
@@ -608,12 +607,12 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 },
                 tbb::simple_partitioner());
             guard.drain();
-            tbb::parallel_for(
-                tbb::blocked_range<std::size_t>(begin, end, kChunk), [&](const auto& r) {
-                    for (std::size_t i = r.begin(); i != r.end(); ++i)
-                        slab.apply(first[i - begin], first[i - begin + 1], sum.data(),
-                                   result.samples_in_pixel.data());
-                });
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kChunk),
+                              [&](const auto& r) {
+                                  for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                      slab.apply(first[i - begin], first[i - begin + 1], sum.data(),
+                                                 result.samples_in_pixel.data());
+                              });
         };
         for (std::size_t slab_begin = 0; slab_begin < next.size();) {
             std::size_t slab_end = slab_begin, total = 0;

@@ -93,7 +93,7 @@ using LevelImage = std::function<void(int level, int levels, const Image& image)
 
 /// Where a render stands, after a batch of samples: for progress reports.
 struct SamplingProgress {
-    int level = 0;  ///< the level being refined, 0 .. levels - 1
+    int level = 0; ///< the level being refined, 0 .. levels - 1
     int levels = 0;
     std::uint64_t samples = 0; ///< shaded so far, in all
     /// The samples the whole render will have shaded: exact through the levels decided so far,

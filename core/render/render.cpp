@@ -121,9 +121,9 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
         q.rays = p.samples + shadow + reflection + refraction;
         progress(q);
     };
-    AdaptiveResult result = render_adaptive(settings.sampling, shade, on_level,
-                                            progress ? with_rays : SampleProgress{},
-                                            settings.offload ? &settings.offload->remote : nullptr);
+    AdaptiveResult result =
+        render_adaptive(settings.sampling, shade, on_level, progress ? with_rays : SampleProgress{},
+                        settings.offload ? &settings.offload->remote : nullptr);
     if (settings.offload && settings.offload->counters) {
         const WaveCounters elsewhere = settings.offload->counters();
         shadow += elsewhere.shadow;

@@ -77,15 +77,28 @@ TEST_CASE("every subcommand has --help", "[cli]") {
 }
 
 TEST_CASE("bad arguments: one line on stderr and exit 2", "[cli]") {
-    for (const char* args :
-         {"", "frobnicate", "render --width -3", "render --width abc", "render --spp 3",
-          "render -o x.bmp", "render -o no/such/dir/x.png", "render --aov sparkle",
-          "compare onlyone", "render test extra", "render --spp-min 16 --spp-max 4",
-          "render --spp-min 2", "render --spp-max 4096", "render --contrast 0.4,0,0.6",
-          "render --contrast 0.4,1.5,0.6", "render --contrast 0.4,0.3",
-          "render --refine contrast", "render --tolerance 0", "render --tolerance -1",
-          "render --tolerance nan",
-          "render --reference no-such.exr", "render --preview x.gif"}) {
+    for (const char* args : {"",
+                             "frobnicate",
+                             "render --width -3",
+                             "render --width abc",
+                             "render --spp 3",
+                             "render -o x.bmp",
+                             "render -o no/such/dir/x.png",
+                             "render --aov sparkle",
+                             "compare onlyone",
+                             "render test extra",
+                             "render --spp-min 16 --spp-max 4",
+                             "render --spp-min 2",
+                             "render --spp-max 4096",
+                             "render --contrast 0.4,0,0.6",
+                             "render --contrast 0.4,1.5,0.6",
+                             "render --contrast 0.4,0.3",
+                             "render --refine contrast",
+                             "render --tolerance 0",
+                             "render --tolerance -1",
+                             "render --tolerance nan",
+                             "render --reference no-such.exr",
+                             "render --preview x.gif"}) {
         const Result r = run_pips(args);
         INFO("pips " << args << " -> " << r.err);
         CHECK(r.code == 2);

@@ -70,10 +70,10 @@ TEST_CASE("a sharp edge is refined along the edge and nowhere else", "[render][a
     const float edge = 20.37f; // a vertical edge through pixel column 20
     AdaptiveSettings s = settings(w, h, 1, 64);
     s.refine = rule;
-    const AdaptiveResult r = render_adaptive(s, shader([&](float x, float) {
-                                                 return x < edge ? Vec3{1, 1, 1}
-                                                                 : Vec3{0.05f, 0.05f, 0.05f};
-                                             }));
+    const AdaptiveResult r =
+        render_adaptive(s, shader([&](float x, float) {
+                            return x < edge ? Vec3{1, 1, 1} : Vec3{0.05f, 0.05f, 0.05f};
+                        }));
     pips::test::require_finite(r.image);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
