@@ -85,34 +85,26 @@ bool differs(const Vec3* colours, int n, float limit) {
     return false;
 }
 
-/// A batch of samples to shade: positions, and for each where its colour goes (a cell, or
-/// nowhere) and how it changes its pixel's area-weighted sum (weight times the difference from
-/// the colour of the region it replaces).
+/// Where a sample below pixel size goes: its cell (or nowhere: the last depth keeps no cells)
+/// and how it changes its pixel's area-weighted sum (weight times the difference from the
+/// colour of the region it replaces).
+struct Target {
+    Cell* cell;
+    std::size_t pixel;
+    double weight; ///< the sample's share of its pixel's area
+    Vec3 replaced; ///< the colour the sample's region had before the split
+};
+
+/// A batch of samples down to pixel size: positions, and the cell each colour goes to (the
+/// pixel sums start from the pixel level's cells).
 struct Batch {
-    struct Target {
-        Cell* cell;        ///< may be null (the last depth keeps no cells)
-        std::size_t pixel; ///< for the sum; unused when weight is 0
-        double weight;     ///< the sample's share of its pixel's area, 0 above pixel size
-        Vec3 replaced;     ///< the colour the sample's region had before the split
-    };
     std::vector<float> x, y;
-    std::vector<Target> target;
+    std::vector<Cell*> cell;
     std::vector<Vec3> colour;
 
-    void add(float px, float py, const Target& t) {
-        x.push_back(px), y.push_back(py), target.push_back(t);
-    }
-    /// Stores the shaded colours; sums and counts are per pixel, row-major.
-    void apply(double* sums, std::uint32_t* counts) {
-        for (std::size_t i = 0; i < target.size(); ++i) {
-            const Target& t = target[i];
-            if (t.cell) t.cell->colour = colour[i];
-            if (t.weight == 0.0) continue;
-            for (int k = 0; k < 3; ++k)
-                sums[3 * t.pixel + std::size_t(k)] +=
-                    t.weight * (double(colour[i][k]) - double(t.replaced[k]));
-            ++counts[t.pixel];
-        }
+    void add(Cell& c) { x.push_back(c.x), y.push_back(c.y), cell.push_back(&c); }
+    void apply() {
+        for (std::size_t i = 0; i < cell.size(); ++i) cell[i]->colour = colour[i];
     }
 };
 
@@ -120,7 +112,7 @@ struct Batch {
 /// calls after(samples). A batch taken by remote is applied when it comes back; the level's
 /// drain waits for that.
 void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
-                  const RemoteShade* remote, float cell, double* sums, std::uint32_t* counts,
+                  const RemoteShade* remote, float cell,
                   const std::function<void(std::size_t)>& after) {
     Batch& b = *batch;
     const std::size_t n = b.x.size();
@@ -128,10 +120,10 @@ void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
     if (n > 0 && remote && remote->offer) {
         Batch* raw = batch.get();
         if (remote->offer(raw->x.data(), raw->y.data(), n, cell, raw->colour.data(),
-                          [raw, sums, counts, after](bool ok) {
+                          [raw, after](bool ok) {
                               const std::unique_ptr<Batch> own(raw);
                               if (!ok) return;
-                              own->apply(sums, counts);
+                              own->apply();
                               after(own->x.size());
                           })) {
             (void)batch.release(); // the done callback owns it now
@@ -139,7 +131,7 @@ void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
         }
     }
     if (n > 0) shade(b.x.data(), b.y.data(), n, cell, b.colour.data());
-    b.apply(sums, counts);
+    b.apply();
     after(n);
 }
 
@@ -148,7 +140,7 @@ void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
 /// their cells' Morton keys, which the shading batches follow.
 struct Slab {
     std::vector<float> x, y;
-    std::vector<Batch::Target> target;
+    std::vector<Target> target;
     std::vector<std::uint64_t> key;
     std::vector<std::uint32_t> order;
     std::vector<Vec3> colour;
@@ -161,7 +153,7 @@ struct Slab {
     /// (Batch::apply).
     void apply(std::size_t first, std::size_t last, double* sums, std::uint32_t* counts) const {
         for (std::size_t i = first; i < last; ++i) {
-            const Batch::Target& t = target[i];
+            const Target& t = target[i];
             if (t.cell) t.cell->colour = colour[i];
             for (int k = 0; k < 3; ++k)
                 sums[3 * t.pixel + std::size_t(k)] +=
@@ -348,9 +340,8 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         grid[0].x = jitter(0.0f, float(W), u);
         grid[0].y = jitter(0.0f, float(H), v);
         auto b = std::make_unique<Batch>();
-        b->add(grid[0].x, grid[0].y, {&grid[0], 0, 0.0, {}});
-        finish_batch(std::move(b), shade, nullptr, float(1 << P), nullptr, nullptr,
-                     [](std::size_t) {});
+        b->add(grid[0]);
+        finish_batch(std::move(b), shade, nullptr, float(1 << P), [](std::size_t) {});
         report(0, 1);
     }
     auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
@@ -387,10 +378,10 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 c.y = jitter(y0, float(std::min(cell, H - cy * cell)),
                              hash_uniform(s.seed, std::uint64_t(level),
                                           std::uint64_t(cy) << 32 | std::uint64_t(cx), 1));
-                batch.add(c.x, c.y, {&c, 0, 0.0, {}});
+                batch.add(c);
             },
             [&](std::unique_ptr<Batch> batch) {
-                finish_batch(std::move(batch), shade, remote, float(cell), nullptr, nullptr,
+                finish_batch(std::move(batch), shade, remote, float(cell),
                              [&, level](std::size_t n) { report(level, n); });
             });
         guard.drain();
@@ -538,7 +529,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                         const float y =
                             jitter(float(py) + float(cy) * csize, csize,
                                    hash_uniform(s.seed, std::uint64_t(level), cell_key, 1));
-                        sink(x, y, Batch::Target{c, p, weight, parent.colour}, morton(gx, gy));
+                        sink(x, y, Target{c, p, weight, parent.colour}, morton(gx, gy));
                     }
                 }
         };
@@ -559,7 +550,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             tbb::blocked_range<std::size_t>(0, next.size(), kChunk), [&](const auto& r) {
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
                     std::uint32_t k = 0;
-                    new_samples(i, [&](float, float, const Batch::Target&, std::uint64_t) { ++k; });
+                    new_samples(i, [&](float, float, const Target&, std::uint64_t) { ++k; });
                     count[i] = k;
                 }
             });
@@ -582,13 +573,12 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 tbb::blocked_range<std::size_t>(begin, end, kChunk), [&](const auto& r) {
                     for (std::size_t i = r.begin(); i != r.end(); ++i) {
                         std::size_t k = first[i - begin];
-                        new_samples(
-                            i, [&](float x, float y, const Batch::Target& t, std::uint64_t key) {
-                                if (t.cell) t.cell->x = x, t.cell->y = y;
-                                slab.x[k] = x, slab.y[k] = y, slab.target[k] = t, slab.key[k] = key;
-                                slab.order[k] = std::uint32_t(k);
-                                ++k;
-                            });
+                        new_samples(i, [&](float x, float y, const Target& t, std::uint64_t key) {
+                            if (t.cell) t.cell->x = x, t.cell->y = y;
+                            slab.x[k] = x, slab.y[k] = y, slab.target[k] = t, slab.key[k] = key;
+                            slab.order[k] = std::uint32_t(k);
+                            ++k;
+                        });
                     }
                 });
             // Keys are distinct (one new sample per cell), so the order is the same every run.
