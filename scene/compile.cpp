@@ -27,8 +27,10 @@ private:
     std::set<std::string> seen_;
 };
 
-/// Texture kind of each map slot: colours decode sRGB, scalar maps read linear.
+/// Texture kind of each map slot: colours decode sRGB, scalar maps read linear, bump maps also
+/// keep the spread of their slopes.
 TextureKind slot_kind(int slot) {
+    if (MapSlot(slot) == MapSlot::bump) return TextureKind::bump;
     return MapSlot(slot) <= MapSlot::specular ? TextureKind::colour : TextureKind::scalar;
 }
 

@@ -405,10 +405,17 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
         const float width = wave.cone[i] + spread * hit.t * len;
         sc.cone_width[i] = width;
         if (!mapped) continue;
-        // The footprint: the cone's width widened for the slant of the surface (the geometric
-        // mean of the footprint ellipse's axes).
-        const float slant = std::fabs(dot(ray.dir, hit.ng)) / len;
-        sc.mapped.push(std::uint32_t(m), sp, width / std::sqrt(std::fmax(slant, 1e-4f)));
+        // The footprint: the cone's width across, and along the ray's path over the surface
+        // widened for the slant (an ellipse with axes width and width / cos).
+        const Vec3 d = ray.dir * (1.0f / len);
+        const float cosine = dot(d, hit.ng);
+        const Vec3 along = d - hit.ng * cosine;
+        const float along2 = dot(along, along);
+        const Vec3 major =
+            along2 > 0.0f
+                ? along * (width / (std::sqrt(along2) * std::fmax(std::fabs(cosine), 1e-4f)))
+                : Vec3{0, 0, 0};
+        sc.mapped.push(std::uint32_t(m), sp, width, major);
         sc.mapped_of.push_back(std::uint32_t(i));
     }
     if (sc.mapped.size() == 0) return;

@@ -48,15 +48,28 @@ struct MaterialMaps {
 Vec3 bumped_normal(const Vec3& n, const Vec3& dpds, const Vec3& dpdt, float dhds, float dhdt,
                    float scale);
 
+/// The variance per tangent axis of the bumped normal's tilt, for slopes (dh/ds, dh/dt) of
+/// covariance (vss, vst, vtt) at a point with normal n and tangents dP/ds, dP/dt under bump
+/// scale `scale` (first order in the slopes); 0 where nothing spreads or the tangents are
+/// degenerate.
+float slope_tilt(const Vec3& n, const Vec3& dpds, const Vec3& dpdt, float vss, float vst, float vtt,
+                 float scale);
+
+/// Material m as seen through normals spread with tilt variance `tilt` per axis about the
+/// shading normal: the diffuse weight shortened, the specular lobe wider and lower.
+void roughen(Material& m, float tilt);
+
 /// One batch of shading points whose materials have maps, in SoA: the inputs (material index,
 /// texture coordinates, derivatives) and the outputs, filled by apply_maps.
 struct MapBatch {
     std::vector<std::uint32_t> material;
     std::vector<float> s, t;
     std::vector<Vec3> dpds, dpdt;
-    /// Width of the ray's footprint on the surface (world units; 0: none, the finest level):
-    /// picks the mip level, see apply_maps.
+    /// Width of the ray's footprint on the surface (world units; 0: none, the finest level)
+    /// across its long axis, and the long axis itself (a vector on the surface, its whole
+    /// length; zero: a round footprint): they pick the probes and mip level, see probe_plan.
     std::vector<float> footprint;
+    std::vector<Vec3> major;
     /// In: the shading normal; out: bumped where the material has a bump map.
     std::vector<Vec3> normal;
     /// Out: the material with every mapped property replaced or modulated.
@@ -64,8 +77,31 @@ struct MapBatch {
 
     std::size_t size() const { return material.size(); }
     void clear();
-    void push(std::uint32_t m, const SurfacePoint& sp, float footprint = 0.0f);
+    void push(std::uint32_t m, const SurfacePoint& sp, float footprint = 0.0f,
+              const Vec3& major = {0, 0, 0});
 };
+
+/// How one lookup filters a footprint: `count` trilinear probes spaced (step_s, step_t) apart
+/// along its long axis, centred on the point, each reading mip `level` blended with the next by
+/// `frac`.
+struct ProbePlan {
+    int count = 1;
+    int level = 0;
+    float frac = 0.0f;
+    float step_s = 0.0f, step_t = 0.0f;
+};
+
+/// The most probes one lookup takes: footprints longer than that many times their width are
+/// read with wider probes.
+inline constexpr int kMaxProbes = 8;
+
+/// The probes for a footprint `width` across with long axis `major` (zero: round) on a surface
+/// with texture tangents dP/ds, dP/dt, in texture tex: both axes mapped to texels, one probe per
+/// width along the long one (at most kMaxProbes), and the level of detail log2 of a probe's
+/// width in texels. One level-0 probe where the footprint or the tangents are degenerate.
+
+ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, float width,
+                     const Vec3& major);
 
 /// Fills batch.result (and bumps batch.normal) from `materials` and their `maps`, K lanes at a
 /// time: for each slot and each run of K points, one gather per texture (and mip level) the

@@ -11,7 +11,7 @@
 namespace pips {
 
 Texture::Texture(const Image& image, TextureKind kind)
-    : width_(image.width), height_(image.height) {
+    : width_(image.width), height_(image.height), kind_(kind) {
     if (width_ <= 0 || height_ <= 0)
         throw Error("texture: empty image (" + std::to_string(width_) + " x " +
                     std::to_string(height_) + ")");
@@ -31,10 +31,11 @@ Texture::Texture(const Image& image, TextureKind kind)
                     src[std::size_t(x) * 3 + std::size_t(c)];
     }
     build_mips();
+    if (kind == TextureKind::bump) build_slope_spread();
 }
 
-Texture::Texture(int width, int height, std::vector<std::vector<float>> planes)
-    : width_(width), height_(height), planes_(std::move(planes)) {}
+Texture::Texture(int width, int height, std::vector<std::vector<float>> planes, TextureKind kind)
+    : width_(width), height_(height), kind_(kind), planes_(std::move(planes)) {}
 
 void Texture::build_mips() {
     const Texture* below = this;
@@ -58,8 +59,57 @@ void Texture::build_mips() {
                         0.25f * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
                 }
         }
-        mips_.push_back(std::shared_ptr<const Texture>(new Texture(w, h, std::move(planes))));
+        mips_.push_back(
+            std::shared_ptr<const Texture>(new Texture(w, h, std::move(planes), kind_)));
         below = mips_.back().get();
+    }
+}
+
+void Texture::build_slope_spread() {
+    // Per cell of the level being built: the mean slope (s, t) and the mean of its products
+    // (ss, st, tt), each the mean of the 2 x 2 cells below as build_mips takes them; the spread
+    // is their covariance.
+    enum { ms, mt, mss, mst, mtt, moments };
+    int w = width_, h = height_;
+    std::vector<std::vector<double>> m(moments,
+                                       std::vector<double>(std::size_t(w) * std::size_t(h)));
+    const std::vector<float>& height = planes_[0];
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+            const std::size_t right = std::size_t(y) * std::size_t(w) + std::size_t((x + 1) % w);
+            const std::size_t up = std::size_t((y + 1) % h) * std::size_t(w) + std::size_t(x);
+            const double ds = double(w) * (double(height[right]) - double(height[i]));
+            const double dt = double(h) * (double(height[up]) - double(height[i]));
+            m[ms][i] = ds, m[mt][i] = dt, m[mss][i] = ds * ds, m[mst][i] = ds * dt,
+            m[mtt][i] = dt * dt;
+        }
+    while (w > 1 || h > 1) {
+        const int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+        std::vector<std::vector<double>> up(moments,
+                                            std::vector<double>(std::size_t(nw) * std::size_t(nh)));
+        for (int c = 0; c < moments; ++c)
+            for (int y = 0; y < nh; ++y)
+                for (int x = 0; x < nw; ++x) {
+                    const int x0 = 2 * x, y0 = 2 * y;
+                    const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+                    const auto at = [&](int xx, int yy) {
+                        return m[std::size_t(c)]
+                                [std::size_t(yy) * std::size_t(w) + std::size_t(xx)];
+                    };
+                    up[std::size_t(c)][std::size_t(y) * std::size_t(nw) + std::size_t(x)] =
+                        0.25 * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
+                }
+        m = std::move(up), w = nw, h = nh;
+        const std::size_t n = std::size_t(w) * std::size_t(h);
+        std::vector<std::vector<float>> planes(3, std::vector<float>(n));
+        for (std::size_t i = 0; i < n; ++i) {
+            planes[0][i] = float(std::max(0.0, m[mss][i] - m[ms][i] * m[ms][i]));
+            planes[1][i] = float(m[mst][i] - m[ms][i] * m[mt][i]);
+            planes[2][i] = float(std::max(0.0, m[mtt][i] - m[mt][i] * m[mt][i]));
+        }
+        spread_.push_back(std::shared_ptr<const Texture>(
+            new Texture(w, h, std::move(planes), TextureKind::colour)));
     }
 }
 

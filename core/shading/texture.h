@@ -17,7 +17,8 @@ namespace pips {
 /// many planes it keeps. EXR files are linear whatever the kind.
 enum class TextureKind {
     colour, ///< diffuse, ambient, specular maps: sRGB-decoded, three planes R, G, B
-    scalar  ///< transparency, shininess, bump maps: read linear, one plane (the red channel)
+    scalar, ///< transparency and shininess maps: read linear, one plane (the red channel)
+    bump    ///< bump (height) maps: as scalar, and the spread of their slopes (slope_spread)
 };
 
 /// Inventor Texture2 wrapS / wrapT: what a coordinate outside [0,1] means.
@@ -47,7 +48,7 @@ public:
     int height() const { return height_; }
     /// 3 for colour, 1 for scalar.
     int channels() const { return int(planes_.size()); }
-    TextureKind kind() const { return channels() == 1 ? TextureKind::scalar : TextureKind::colour; }
+    TextureKind kind() const { return kind_; }
     /// Channel c's plane (c clamped to the last channel, so a scalar map reads as grey).
     const float* plane(int c) const {
         return planes_[std::size_t(c < channels() ? c : channels() - 1)].data();
@@ -64,14 +65,28 @@ public:
     int levels() const { return 1 + int(mips_.size()); }
     const Texture& level(int l) const { return l <= 0 ? *this : *mips_[std::size_t(l - 1)]; }
 
+    /// Bump maps: how much the height's slope varies inside each texel of mip level l (l >= 1;
+    /// null at level 0, where a texel is one bilinear patch, and for other kinds). Three
+    /// planes: the covariance (ss, st, tt) of (dh/ds, dh/dt), in the units of sample_gradient,
+    /// over the level-0 cells the texel covers; each cell's slope is the forward difference to
+    /// its right and upper neighbours (wrapping). Filtering a bump map averages its slopes; this
+    /// is what the average loses (docs/textures.md, "Filtering bump maps").
+    const Texture* slope_spread(int l) const {
+        return l >= 1 && std::size_t(l - 1) < spread_.size() ? spread_[std::size_t(l - 1)].get()
+                                                             : nullptr;
+    }
+
 private:
-    Texture(int width, int height, std::vector<std::vector<float>> planes);
+    Texture(int width, int height, std::vector<std::vector<float>> planes, TextureKind kind);
     void build_mips();
+    void build_slope_spread();
 
     int width_ = 0;
     int height_ = 0;
+    TextureKind kind_ = TextureKind::colour;
     std::vector<std::vector<float>> planes_;
     std::vector<std::shared_ptr<const Texture>> mips_;
+    std::vector<std::shared_ptr<const Texture>> spread_;
 };
 
 /// A sampled colour: one RGB triple per lane.

@@ -32,7 +32,8 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
           "[cli][progress]") {
     const World world = scene::builtin_scene("test");
     RenderSettings s;
-    s.sampling.width = 96, s.sampling.height = 72;
+    // Long enough (about 0.1 s) that a pause of a busy machine near the end moves the rate little.
+    s.sampling.width = 192, s.sampling.height = 144;
     char* text = nullptr;
     std::size_t size = 0;
     std::FILE* out = open_memstream(&text, &size);

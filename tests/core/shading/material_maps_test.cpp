@@ -1,10 +1,12 @@
 // core/shading/material_maps.h: decal and modulate per slot, Blinn's bump normal on a known
-// ramp, and the packet path (apply_maps<W>) against the one-lane oracle on mixed batches.
+// ramp, the packet path (apply_maps<W>) against the one-lane oracle on mixed batches, probes
+// along long footprints, and filtered bump maps against the mean of their unfiltered shading.
 
 #include <cmath>
 #include <memory>
 #include <random>
 
+#include "core/render/light.h"
 #include "core/shading/material_maps.h"
 
 #include "catch2/catch.hpp"
@@ -96,6 +98,7 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
     const auto a = ramp_texture(5, 3, TextureKind::colour);
     const auto b = ramp_texture(8, 8, TextureKind::colour);
     const auto h = ramp_texture(6, 7, TextureKind::scalar);
+    const auto bump = ramp_texture(6, 7, TextureKind::bump); // with its slopes' spread
     maps[0][TextureSlot::diffuse] = {a, false, {}};
     maps[0][TextureSlot::bump] = {h, false, {}};
     maps[1][TextureSlot::diffuse] = {b, true, {TextureWrap::clamp, TextureWrap::repeat}};
@@ -103,9 +106,13 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
     maps[2][TextureSlot::diffuse] = {a, false, {TextureWrap::clamp, TextureWrap::clamp}};
     maps[2][TextureSlot::ambient] = {b, true, {}};
     maps[3][TextureSlot::transparency] = {h, false, {}};
-    maps[3][TextureSlot::bump] = {h, false, {TextureWrap::clamp, TextureWrap::clamp}};
-    for (int i = 0; i < 4; ++i)
+    maps[3][TextureSlot::bump] = {bump, false, {TextureWrap::clamp, TextureWrap::clamp}};
+    maps[2][TextureSlot::bump] = {bump, false, {}};
+    for (int i = 0; i < 4; ++i) {
         materials[std::size_t(i)].diffuse = {0.1f * float(i + 1), 0.5f, 0.9f};
+        materials[std::size_t(i)].specular = {0.3f, 0.2f, 0.1f};
+        materials[std::size_t(i)].shininess = 0.25f * float(i);
+    }
     MapBatch packet, lanes;
     const int n = 3 * W + 5; // a partial last packet
     for (int i = 0; i < n; ++i) {
@@ -114,8 +121,11 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
         const std::uint32_t m = std::uint32_t(rng() % 4);
         // Footprints from none to many texels: lanes on several mip levels at once.
         const float footprint = i % 5 == 0 ? 0.0f : std::exp2(u(rng) * 4.0f - 6.0f);
-        packet.push(m, sp, footprint);
-        lanes.push(m, sp, footprint);
+        // Round footprints and long ones (up to 16 widths: more probes than kMaxProbes).
+        const Vec3 major =
+            i % 3 == 0 ? Vec3{0, 0, 0} : Vec3{u(rng), u(rng), 0.3f * u(rng)} * (footprint * 6.0f);
+        packet.push(m, sp, footprint, major);
+        lanes.push(m, sp, footprint, major);
     }
     apply_maps<W>(materials, maps, packet);
     apply_maps<1>(materials, maps, lanes);
@@ -131,6 +141,7 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
                   Approx(lanes.normal[std::size_t(i)][k]).margin(1e-5));
         }
         CHECK(p.transparency == Approx(l.transparency).margin(1e-6));
+        CHECK(p.shininess == Approx(l.shininess).margin(1e-6));
     }
 }
 
@@ -178,4 +189,108 @@ TEST_CASE("a footprint picks the mip level: fine checks blur to grey", "[shading
     between.push(0, at(4.5f * texel, 0.5f * texel), std::sqrt(2.0f) * texel);
     apply_maps<1>(materials, maps, between);
     CHECK(between.result[0].diffuse.x == Approx(0.75f));
+}
+
+TEST_CASE("a long footprint takes probes along its long axis", "[shading][maps][mip]") {
+    Image img(64, 64);
+    const Texture tex(img, TextureKind::colour);
+    const Vec3 ds{1, 0, 0}, dt{0, 1, 0};
+    const float texel = 1.0f / 64.0f;
+    // Round, 4 texels: one probe on level 2.
+    ProbePlan p = probe_plan(tex, ds, dt, 4.0f * texel, {0, 0, 0});
+    CHECK(p.count == 1);
+    CHECK(p.level == 2);
+    CHECK(p.frac == Approx(0.0f).margin(1e-5));
+    // 2 texels across, 8 along s: 4 probes 2 texels apart, each on level 1.
+    p = probe_plan(tex, ds, dt, 2.0f * texel, {8.0f * texel, 0, 0});
+    CHECK(p.count == 4);
+    CHECK(p.level == 1);
+    CHECK(p.step_s == Approx(2.0f * texel));
+    CHECK(p.step_t == Approx(0.0f).margin(1e-7));
+    // Along t, on a surface whose t runs twice as fast: 16 texels long, 1 across in s.
+    p = probe_plan(tex, ds, {0, 0.5f, 0}, 1.0f * texel, {0, 8.0f * texel, 0});
+    CHECK(p.count == kMaxProbes);
+    CHECK(p.step_t == Approx(16.0f * texel / float(kMaxProbes)));
+    CHECK(p.level == 1); // probes of 16 / 8 = 2 texels
+    // Degenerate tangents, NaN and zero widths: one probe of level 0.
+    for (const ProbePlan& d : {probe_plan(tex, {0, 0, 0}, dt, texel, {0, 0, 0}),
+                               probe_plan(tex, ds, ds, texel, {texel, 0, 0}),
+                               probe_plan(tex, ds, dt, std::nanf(""), {texel, 0, 0}),
+                               probe_plan(tex, ds, dt, 0.0f, {texel, 0, 0})}) {
+        CHECK(d.count == 1);
+        CHECK(d.level == 0);
+        CHECK(d.frac == 0.0f);
+    }
+}
+
+TEST_CASE("probes average the texture along a long footprint", "[shading][maps][mip]") {
+    // Columns of 0 and 1 in s, constant in t. A footprint half a texel across reads level 0;
+    // long along t it still reads one column, long along s its probes average the columns.
+    Image img(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int k = 0; k < 3; ++k) img.pixel(x, y)[k] = float(x % 2);
+    std::vector<Material> materials(1);
+    std::vector<MaterialMaps> maps(1);
+    maps[0][TextureSlot::diffuse] = {
+        std::make_shared<const Texture>(img, TextureKind::colour), false, {}};
+    const float texel = 1.0f / 64.0f;
+    MapBatch batch;
+    batch.push(0, at(5.5f * texel, 0.3f), 0.5f * texel, {0, 4.0f * texel, 0});
+    batch.push(0, at(5.5f * texel, 0.3f), 0.5f * texel, {4.0f * texel, 0, 0});
+    apply_maps<1>(materials, maps, batch);
+    CHECK(batch.result[0].diffuse.x == Approx(1.0f));
+    // 8 probes half a texel apart, from 3.75 to 7.25 texels: the bilinear ramps between the
+    // columns average to 0.5.
+    CHECK(batch.result[1].diffuse.x == Approx(0.5f));
+}
+
+TEST_CASE("a filtered bump map shades as the mean of its unfiltered normals",
+          "[shading][maps][bump]") {
+    // A sinusoid of period 8 texels in s tilts normals by up to ~0.1 rad. Over a footprint of
+    // 16 texels (two periods) the mean slope is 0: plain filtering flattens the bumps away,
+    // and the spread of the slopes brings back the dimmer, wider highlight they make.
+    const int n = 64;
+    Image img(n, n);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+            for (int k = 0; k < 3; ++k)
+                img.pixel(x, y)[k] = 0.5f + 0.5f * std::sin(2.0f * 3.14159265f * float(x) / 8.0f);
+    std::vector<Material> materials(2);
+    materials[0].diffuse = {0.8f, 0.8f, 0.8f};
+    materials[0].specular = {0.5f, 0.5f, 0.5f};
+    materials[0].shininess = 0.4f; // exponent 51
+    materials[1] = materials[0];
+    std::vector<MaterialMaps> maps(2);
+    maps[0][TextureSlot::bump] = {
+        std::make_shared<const Texture>(img, TextureKind::bump), false, {}};
+    maps[1][TextureSlot::bump] = {
+        std::make_shared<const Texture>(img, TextureKind::scalar), false, {}};
+    maps[0].bump_scale = maps[1].bump_scale = 0.004f;
+    const Vec3 l = normalize(Vec3{0.3f, 0.1f, 1.0f}), view = normalize(Vec3{-0.3f, -0.1f, 1.0f});
+    const Vec3 white{1, 1, 1};
+    const float texel = 1.0f / float(n);
+    // The reference: the mean of the shading of level-0 normals over the footprint's texels.
+    MapBatch fine;
+    const int grid = 128;
+    for (int j = 0; j < grid; ++j)
+        for (int i = 0; i < grid; ++i)
+            fine.push(0, at((16.0f + 16.0f * (float(i) + 0.5f) / float(grid)) * texel,
+                            (16.0f + 16.0f * (float(j) + 0.5f) / float(grid)) * texel));
+    apply_maps<1>(materials, maps, fine);
+    Vec3 mean{0, 0, 0};
+    for (std::size_t k = 0; k < fine.size(); ++k)
+        mean += phong(fine.result[k], fine.normal[k], l, view, white);
+    mean = mean * (1.0f / float(fine.size()));
+    MapBatch coarse;
+    coarse.push(0, at(24.0f * texel, 24.0f * texel), 16.0f * texel);
+    coarse.push(1, at(24.0f * texel, 24.0f * texel), 16.0f * texel);
+    apply_maps<1>(materials, maps, coarse);
+    const float spread = phong(coarse.result[0], coarse.normal[0], l, view, white).x;
+    const float flat = phong(coarse.result[1], coarse.normal[1], l, view, white).x;
+    INFO("mean of fine " << mean.x << ", with spread " << spread << ", flattened " << flat);
+    CHECK(coarse.result[0].shininess < materials[0].shininess);
+    CHECK(coarse.result[1].shininess == materials[0].shininess);
+    CHECK(std::fabs(flat - mean.x) > 0.02f);            // the flattened highlight is too bright
+    CHECK(std::fabs(spread - mean.x) < 0.01f * mean.x); // the spread one is within 1%
 }

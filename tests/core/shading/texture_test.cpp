@@ -92,6 +92,39 @@ TEST_CASE("a texture keeps R, G, B planes for colour and the red plane for scala
     CHECK(scalar.texel(2, 1, 1) == 12.0f);
 }
 
+TEST_CASE("a bump map keeps the spread of its slopes at each mip level", "[shading][texture]") {
+    // Columns alternating 0 and 1 in s, 8 x 4 texels: the forward differences are +8 and -8
+    // (one texel is 1/8 of s, wrapping at the right edge), so every texel of levels 1 and up
+    // holds slopes +-8 in s and 0 in t: variance 64 in ss, 0 in st and tt.
+    Image image(8, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x) image.pixel(x, y)[0] = float(x % 2);
+    const Texture bump(image, TextureKind::bump);
+    CHECK(bump.kind() == TextureKind::bump);
+    CHECK(bump.channels() == 1);
+    CHECK(bump.slope_spread(0) == nullptr);
+    REQUIRE(bump.levels() == 4); // 8x4, 4x2, 2x1, 1x1
+    for (int l = 1; l < bump.levels(); ++l) {
+        INFO("level " << l);
+        const Texture* spread = bump.slope_spread(l);
+        REQUIRE(spread != nullptr);
+        CHECK(spread->width() == bump.level(l).width());
+        CHECK(spread->height() == bump.level(l).height());
+        for (int y = 0; y < spread->height(); ++y)
+            for (int x = 0; x < spread->width(); ++x) {
+                CHECK(spread->texel(0, x, y) == Approx(64.0f));
+                CHECK(spread->texel(1, x, y) == Approx(0.0f).margin(1e-6));
+                CHECK(spread->texel(2, x, y) == Approx(0.0f).margin(1e-6));
+            }
+    }
+    CHECK(bump.slope_spread(4) == nullptr);
+    // A constant map has no spread; other kinds keep none.
+    const Texture flat(Image(8, 4), TextureKind::bump);
+    CHECK(flat.slope_spread(2)->texel(0, 0, 0) == 0.0f);
+    CHECK(Texture(image, TextureKind::scalar).slope_spread(1) == nullptr);
+    CHECK(Texture(image, TextureKind::colour).slope_spread(1) == nullptr);
+}
+
 TEST_CASE("an empty image makes no texture", "[shading][texture]") {
     CHECK_THROWS_AS(Texture(Image(), TextureKind::colour), Error);
     CHECK_THROWS_AS(Texture(Image(0, 4), TextureKind::scalar), Error);
