@@ -76,7 +76,19 @@ void shade_batch(const World& world, const RenderSettings& settings, const float
     ws.schlick = settings.schlick;
     ws.log = settings.ray_log;
     if (settings.filter_textures) ws.cone_spread = std::min(cell, 1.0f) * pixel_angle;
-    shade_waves(world, camera, ws, out, counters);
+    // Texture lookups filter a sample's region around its centre (a cell of the sampler's grid,
+    // at most a pixel, which a coarse level's sample ends up standing for).
+    thread_local std::vector<Vec3> aim;
+    aim.clear();
+    if (ws.cone_spread > 0.0f) {
+        const float region = std::min(cell, 1.0f);
+        const auto centre = [region](float v, int size) {
+            return std::min((std::floor(v / region) + 0.5f) * region, float(size) - 0.5f * region);
+        };
+        for (std::size_t i = 0; i < n; ++i)
+            aim.push_back(camera_rays<1>(world.camera, w, h, centre(x[i], w), centre(y[i], h)).dir);
+    }
+    shade_waves(world, camera, ws, out, counters, aim.empty() ? nullptr : aim.data());
 }
 
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,

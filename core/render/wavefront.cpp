@@ -379,10 +379,34 @@ void shade_area_lights(const World& world, const WaveSettings& settings, bool tr
     }
 }
 
+/// Moves sp's texture coordinates to where the ray from the same origin along `aim` meets the
+/// hit's tangent plane, when that is within `reach` of the hit: a camera sample's lookups then
+/// filter the region it stands for around the region's centre, not around the sample, and one
+/// sample of a flat textured region already reads the region's mean. The coordinates stay in
+/// their unit cell of texture space, so that a lookup near a mapping's edge does not wrap round
+/// to the opposite edge.
+void centre_lookup(const Ray& ray, const Hit& hit, const Vec3& aim, float reach, SurfacePoint& sp) {
+    const Vec3 p = ray.at(hit.t);
+    const float facing = dot(aim, hit.ng);
+    const float along = dot(p - ray.org, hit.ng) / facing;
+    if (!(along > 0.0f) || !std::isfinite(along)) return;
+    const Vec3 step = ray.org + aim * along - p;
+    if (!(dot(step, step) <= reach * reach)) return;
+    float ds, dt;
+    if (!st_offset(sp.dpds, sp.dpdt, step, ds, dt)) return;
+    const auto keep_cell = [](float c, float d) {
+        const float lo = std::floor(c), moved = c + d;
+        if (!std::isfinite(moved) || !std::isfinite(lo)) return c;
+        if (std::floor(moved) == lo) return moved;
+        return moved < lo ? lo : std::nextafter(lo + 1.0f, lo);
+    };
+    sp.s = keep_cell(sp.s, ds), sp.t = keep_cell(sp.t, dt);
+}
+
 /// The material and shading normal of every hit of a wave: smooth normals one ray at a time,
 /// then the texture maps of all mapped hits together, W lanes per gather.
 void surfaces(const World& world, const Wave& wave, float spread, const HitStream& hits,
-              Scratch& sc) {
+              const Vec3* aim, Scratch& sc) {
     const RayStream& rays = wave.rays;
     const std::size_t n = rays.size();
     sc.material.assign(n, nullptr);
@@ -398,7 +422,7 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
         const int m = world.material_of(hit);
         const bool mapped = world.mapped(m);
         const Ray ray = rays.ray(i);
-        const SurfacePoint sp = surface_point(world.surfaces, hit, ray.at(hit.t), mapped);
+        SurfacePoint sp = surface_point(world.surfaces, hit, ray.at(hit.t), mapped);
         sc.normal[i] = sp.ns;
         sc.material[i] = &world.materials[std::size_t(m)];
         const float len = length(ray.dir);
@@ -415,6 +439,7 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
             along2 > 0.0f
                 ? along * (width / (std::sqrt(along2) * std::fmax(std::fabs(cosine), 1e-4f)))
                 : Vec3{0, 0, 0};
+        if (aim) centre_lookup(ray, hit, aim[wave.owner[i]], length(major) + width, sp);
         sc.mapped.push(std::uint32_t(m), sp, width, major);
         sc.mapped_of.push_back(std::uint32_t(i));
     }
@@ -427,7 +452,7 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
 }
 
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
-                 Vec3* out, WaveCounters& counters) {
+                 Vec3* out, WaveCounters& counters, const Vec3* aim) {
     const int max_depth = settings.max_depth;
     const bool transparent_scene =
         std::any_of(world.materials.begin(), world.materials.end(),
@@ -449,7 +474,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             settings.log->record(depth == 0 ? RayLog::Kind::camera : RayLog::Kind::secondary,
                                  wave.rays);
         world.geometry.intersect(wave.rays, hits);
-        surfaces(world, wave, settings.cone_spread, hits, scratch);
+        surfaces(world, wave, settings.cone_spread, hits, depth == 0 ? aim : nullptr, scratch);
         for (Wave& s : scratch.shadow) s.clear();
         Wave& next = scratch.next;
         next.clear();

@@ -66,7 +66,11 @@ struct WaveSettings {
 /// seed tracer. Shadow rays pass transparent surfaces attenuated and filtered the same way (so a
 /// red plastic die casts a red shadow and shows red through); in scenes with no transparent
 /// material they are traced with the any-hit kernel.
+///
+/// With `aim`, per camera ray the direction through the centre of the region of the image it
+/// stands for: the first hit's texture lookups are taken there, on the hit's tangent plane
+/// (filtered textures only: cone_spread above 0).
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
-                 Vec3* out, WaveCounters& counters);
+                 Vec3* out, WaveCounters& counters, const Vec3* aim = nullptr);
 
 } // namespace pips

@@ -52,13 +52,24 @@ void MapBatch::push(std::uint32_t m, const SurfacePoint& sp, float width, const 
     footprint.push_back(width), major.push_back(long_axis);
 }
 
+bool st_offset(const Vec3& dpds, const Vec3& dpdt, const Vec3& v, float& ds, float& dt) {
+    const float e = dot(dpds, dpds), f = dot(dpds, dpdt), g = dot(dpdt, dpdt);
+    const float det = e * g - f * f;
+    ds = dt = 0.0f;
+    if (!(det > 0.0f) || !std::isfinite(det)) return false;
+    const float vs = dot(v, dpds), vt = dot(v, dpdt);
+    const float a = (g * vs - f * vt) / det, b = (e * vt - f * vs) / det;
+    if (!std::isfinite(a) || !std::isfinite(b)) return false;
+    ds = a, dt = b;
+    return true;
+}
+
 ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, float width,
                      const Vec3& major) {
     ProbePlan plan;
     const Vec3 n = cross(dpds, dpdt);
-    const float e = dot(dpds, dpds), f = dot(dpds, dpdt), g = dot(dpdt, dpdt);
-    const float det = e * g - f * f;
-    if (!(width > 0.0f) || !(det > 0.0f) || !std::isfinite(det)) return plan;
+    const float e = dot(dpds, dpds);
+    if (!(width > 0.0f) || !(e > 0.0f)) return plan;
     // The footprint's two axes on the surface: the long one (round footprints: along dP/ds) and
     // the short one across it, both as (s, t) offsets: v = dP/ds ds + dP/dt dt, least squares.
     const Vec3 a = dot(major, major) > 0.0f ? major : dpds * (width / std::sqrt(e));
@@ -66,12 +77,8 @@ ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, flo
     const float across2 = dot(across, across);
     if (!(across2 > 0.0f)) return plan;
     const Vec3 b = across * (width / std::sqrt(across2));
-    const auto to_st = [&](const Vec3& v, float& ds, float& dt) {
-        const float vs = dot(v, dpds), vt = dot(v, dpdt);
-        ds = (g * vs - f * vt) / det, dt = (e * vt - f * vs) / det;
-    };
     float as, at, bs, bt;
-    to_st(a, as, at), to_st(b, bs, bt);
+    if (!st_offset(dpds, dpdt, a, as, at) || !st_offset(dpds, dpdt, b, bs, bt)) return plan;
     const float w = float(tex.width()), h = float(tex.height());
     float la = std::hypot(as * w, at * h), lb = std::hypot(bs * w, bt * h);
     if (!std::isfinite(la) || !std::isfinite(lb)) return plan;
@@ -79,7 +86,7 @@ ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, flo
     // Probes along the long axis, each a trilinear lookup as wide as the short one (at most
     // kMaxProbes: beyond that they widen along the long axis).
     const float ratio = lb > 0.0f ? la / lb : float(kMaxProbes);
-    plan.count = ratio > 1.0f ? int(std::min(std::ceil(ratio - 1e-3f), float(kMaxProbes))) : 1;
+    plan.count = ratio > 1.0f ? int(std::min(std::ceil(ratio - 0.05f), float(kMaxProbes))) : 1;
     if (plan.count > 1) plan.step_s = as / float(plan.count), plan.step_t = at / float(plan.count);
     const float texels = std::max(lb, la / float(plan.count));
     const float lod = texels > 0.0f ? std::log2(texels) : 0.0f;

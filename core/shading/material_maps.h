@@ -59,6 +59,11 @@ float slope_tilt(const Vec3& n, const Vec3& dpds, const Vec3& dpdt, float vss, f
 /// shading normal: the diffuse weight shortened, the specular lobe wider and lower.
 void roughen(Material& m, float tilt);
 
+/// The texture-coordinate offset (ds, dt) of a step v on a surface with tangents dP/ds, dP/dt:
+/// v = dP/ds ds + dP/dt dt, in the least-squares sense for a v off the tangent plane. False (and
+/// zeros) where the tangents are degenerate or the offset is not finite.
+bool st_offset(const Vec3& dpds, const Vec3& dpdt, const Vec3& v, float& ds, float& dt);
+
 /// One batch of shading points whose materials have maps, in SoA: the inputs (material index,
 /// texture coordinates, derivatives) and the outputs, filled by apply_maps.
 struct MapBatch {

@@ -2,6 +2,8 @@
 // independence, AOVs and the report.
 
 #include <cmath>
+#include <memory>
+#include <random>
 
 #include <tbb/task_arena.h>
 
@@ -27,7 +29,67 @@ RenderSettings small(int w, int h) {
     return s;
 }
 
+/// A square of [0, 1]^2 in z = 0 filling a 16 x 16 image exactly (seen head on, so each pixel
+/// covers 4 x 4 texels of its 64 x 64 ambient map), lit by the ambient light alone: every pixel's
+/// mean over its area is the value of its block of texels, block[y * 16 + x] for pixel (x, y).
+World blocks_world(std::vector<float>& block) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    block.resize(16 * 16);
+    for (float& b : block) b = u(rng);
+    Image img(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int k = 0; k < 3; ++k) img.pixel(x, y)[k] = block[(y / 4) * 16 + x / 4];
+    WorldInput w;
+    w.name = "blocks";
+    Material m;
+    m.diffuse = {0, 0, 0};
+    w.materials = {m};
+    w.material_maps.resize(1);
+    w.material_maps[0][TextureSlot::ambient] = {
+        std::make_shared<const Texture>(img, TextureKind::colour), false, {}};
+    const Vec3 z{0, 0, 0};
+    const auto add = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+        w.geometry.triangles.push_back({a, b, c});
+        w.triangle_material.push_back(0);
+        w.surfaces.triangles.push_back(
+            triangle_shading(a, b, c, z, z, z, a.x, a.y, b.x, b.y, c.x, c.y));
+    };
+    add({0, 0, 0}, {1, 0, 0}, {1, 1, 0});
+    add({0, 0, 0}, {1, 1, 0}, {0, 1, 0});
+    const float distance = 4.0f;
+    w.camera = Camera::look_at({0.5f, 0.5f, distance}, {0.5f, 0.5f, 0.0f}, {0, 1, 0},
+                               2.0f * std::atan(0.5f / distance));
+    return build_world(std::move(w));
+}
+
 } // namespace
+
+TEST_CASE("one sample reads a textured pixel's mean wherever in the pixel it falls",
+          "[render][textured]") {
+    // Texture lookups filter a sample's region around the region's centre, not around the
+    // sample: with one jittered sample per pixel each pixel is its block's value, for any seed.
+    // Filtered around the samples, a lookup would mix in the neighbouring blocks (off by up to
+    // 0.27 here). What is left is the cone's width, which is the central pixel's angle times
+    // the distance: towards the corners it overstates the footprint by up to 3%, and the
+    // lookups blend in a little of the next mip level.
+    std::vector<float> block;
+    const World world = blocks_world(block);
+    RenderSettings s = small(16, 16);
+    s.sampling.spp_min = s.sampling.spp_max = 1;
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+        s.sampling.seed = seed;
+        const Image image = render(world, s);
+        double worst = 0.0;
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x)
+                worst = std::max(worst, double(std::fabs(image.pixel(x, y)[0] -
+                                                         block[std::size_t(y * 16 + x)])));
+        INFO("seed " << seed);
+        CHECK(worst < 0.03);
+    }
+}
 
 TEST_CASE("the test scene matches its golden image", "[render]") {
     // tests/data/golden_test_32x24.exr is `pips render test -W 32 -H 24 --refine mitchell -o
