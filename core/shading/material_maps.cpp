@@ -89,7 +89,8 @@ ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, flo
     plan.count = ratio > 1.0f ? int(std::min(std::ceil(ratio - 0.05f), float(kMaxProbes))) : 1;
     if (plan.count > 1) plan.step_s = as / float(plan.count), plan.step_t = at / float(plan.count);
     const float texels = std::max(lb, la / float(plan.count));
-    const float lod = texels > 0.0f ? std::log2(texels) : 0.0f;
+    const float bias = tex.kind() == TextureKind::bump ? 0.0f : kLodBias;
+    const float lod = texels > 0.0f ? std::log2(texels) + bias : 0.0f;
     const int top = tex.levels() - 1;
     if (!(lod > 0.0f)) return plan;
     if (!(lod < float(top))) {

@@ -100,19 +100,27 @@ struct ProbePlan {
 /// read with wider probes.
 inline constexpr int kMaxProbes = 8;
 
+/// Added to the level of detail of colour, transparency and shininess lookups: a bilinear
+/// lookup on mip level l averages over a box of 2^l texels convolved with a tent as wide, whose
+/// variance (4^l / 4 per axis) is that of a box of width 2^l sqrt(3). So the level for a
+/// footprint F texels wide is log2(F / sqrt(3)), which a pixel's box filter measures best
+/// (docs/textures.md, "Filtering"). Bump maps keep log2(F): sharper, their dots would sparkle.
+inline constexpr float kLodBias = -0.79248125f; // log2(1 / sqrt(3))
+
 /// The probes for a footprint `width` across with long axis `major` (zero: round) on a surface
 /// with texture tangents dP/ds, dP/dt, in texture tex: both axes mapped to texels, one probe per
 /// width along the long one (at most kMaxProbes), and the level of detail log2 of a probe's
-/// width in texels. One level-0 probe where the footprint or the tangents are degenerate.
-
+/// width in texels (plus kLodBias but for bump maps). One level-0 probe where the footprint or
+/// the tangents are degenerate.
 ProbePlan probe_plan(const Texture& tex, const Vec3& dpds, const Vec3& dpdt, float width,
                      const Vec3& major);
 
 /// Fills batch.result (and bumps batch.normal) from `materials` and their `maps`, K lanes at a
-/// time: for each slot and each run of K points, one gather per texture (and mip level) the
-/// run's lanes use. A point's level of detail is log2 of its footprint in texels,
-/// footprint * sqrt(width * height / |dP/ds x dP/dt|); lookups blend the two mip levels around
-/// it (trilinear), and a footprint of 0 (or under a texel) reads level 0 alone, bilinearly.
+/// time: for each slot and each run of K points, one gather per texture, probe and mip level
+/// the run's lanes use. Each point's probes come from probe_plan; each probe blends the two mip
+/// levels around its level of detail (trilinear), and a footprint of 0 (or of a level of detail
+/// under 0) reads level 0 alone, bilinearly. Bump maps also yield the spread of their slopes,
+/// which roughens the material (slope_tilt, roughen).
 /// maps[i] belongs to materials[i]; every batch material index must be < maps.size().
 template <int K>
 void apply_maps(const std::vector<Material>& materials, const std::vector<MaterialMaps>& maps,

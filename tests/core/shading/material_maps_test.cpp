@@ -171,22 +171,23 @@ TEST_CASE("a footprint picks the mip level: fine checks blur to grey", "[shading
     std::vector<MaterialMaps> maps(1);
     maps[0][TextureSlot::diffuse] = {
         std::make_shared<const Texture>(img, TextureKind::colour), false, {}};
-    // dP/ds, dP/dt unit: a footprint of 1/64 world units is one texel.
-    const float texel = 1.0f / 64.0f;
+    // dP/ds, dP/dt unit: a footprint of 1/64 world units is one texel; colour lookups take
+    // level log2(footprint / sqrt(3)) (kLodBias), so `box` texels make level 0.
+    const float texel = 1.0f / 64.0f, box = std::sqrt(3.0f) * texel;
     MapBatch batch;
     batch.push(0, at(4.5f * texel, 0.5f * texel), 0.0f);         // no footprint: texel (4, 0), 1
     batch.push(0, at(4.5f * texel, 0.5f * texel), 0.5f * texel); // under a texel: the same
-    batch.push(0, at(0.37f, 0.61f), 2.0f * texel);               // level 1: all 0.5
-    batch.push(0, at(0.37f, 0.61f), 64.0f * texel);              // the 1 x 1 level
+    batch.push(0, at(0.37f, 0.61f), 2.0f * box);                 // level 1: all 0.5
+    batch.push(0, at(0.37f, 0.61f), 64.0f * box);                // the 1 x 1 level
     batch.push(0, at(0.37f, 0.61f), 1000.0f);                    // beyond it: the same
     apply_maps<W>(materials, maps, batch);
     CHECK(batch.result[0].diffuse.x == Approx(1.0f));
     CHECK(batch.result[1].diffuse.x == Approx(1.0f));
     for (int i = 2; i < 5; ++i) CHECK(batch.result[std::size_t(i)].diffuse.x == Approx(0.5f));
-    // Between levels the two around the footprint blend: 1.5 texels is half way from level 0
+    // Between levels the two around the footprint blend: sqrt(2) boxes is half way from level 0
     // (at a texel centre: 1) to level 1 (0.5).
     MapBatch between;
-    between.push(0, at(4.5f * texel, 0.5f * texel), std::sqrt(2.0f) * texel);
+    between.push(0, at(4.5f * texel, 0.5f * texel), std::sqrt(2.0f) * box);
     apply_maps<1>(materials, maps, between);
     CHECK(between.result[0].diffuse.x == Approx(0.75f));
 }
@@ -195,23 +196,28 @@ TEST_CASE("a long footprint takes probes along its long axis", "[shading][maps][
     Image img(64, 64);
     const Texture tex(img, TextureKind::colour);
     const Vec3 ds{1, 0, 0}, dt{0, 1, 0};
-    const float texel = 1.0f / 64.0f;
-    // Round, 4 texels: one probe on level 2.
-    ProbePlan p = probe_plan(tex, ds, dt, 4.0f * texel, {0, 0, 0});
+    // Colour lookups take level log2(width / sqrt(3)) (kLodBias): widths in units of `box`.
+    const float texel = 1.0f / 64.0f, box = std::sqrt(3.0f) * texel;
+    // Round, 4 boxes: one probe on level 2.
+    ProbePlan p = probe_plan(tex, ds, dt, 4.0f * box, {0, 0, 0});
     CHECK(p.count == 1);
-    CHECK(p.level == 2);
-    CHECK(p.frac == Approx(0.0f).margin(1e-5));
-    // 2 texels across, 8 along s: 4 probes 2 texels apart, each on level 1.
-    p = probe_plan(tex, ds, dt, 2.0f * texel, {8.0f * texel, 0, 0});
+    CHECK(float(p.level) + p.frac == Approx(2.0f));
+    // 2 boxes across, 8 along s: 4 probes 2 boxes apart, each on level 1.
+    p = probe_plan(tex, ds, dt, 2.0f * box, {8.0f * box, 0, 0});
     CHECK(p.count == 4);
-    CHECK(p.level == 1);
-    CHECK(p.step_s == Approx(2.0f * texel));
+    CHECK(float(p.level) + p.frac == Approx(1.0f)); // level 1, up to rounding
+    CHECK(p.step_s == Approx(2.0f * box));
     CHECK(p.step_t == Approx(0.0f).margin(1e-7));
-    // Along t, on a surface whose t runs twice as fast: 16 texels long, 1 across in s.
-    p = probe_plan(tex, ds, {0, 0.5f, 0}, 1.0f * texel, {0, 8.0f * texel, 0});
+    // Along t, on a surface whose t runs twice as fast: 16 boxes long, 1 across in s.
+    p = probe_plan(tex, ds, {0, 0.5f, 0}, 1.0f * box, {0, 8.0f * box, 0});
     CHECK(p.count == kMaxProbes);
-    CHECK(p.step_t == Approx(16.0f * texel / float(kMaxProbes)));
-    CHECK(p.level == 1); // probes of 16 / 8 = 2 texels
+    CHECK(p.step_t == Approx(16.0f * box / float(kMaxProbes)));
+    CHECK(float(p.level) + p.frac == Approx(1.0f)); // probes of 16 / 8 = 2 boxes
+    // Bump maps take level log2(width) itself: 4 texels, level 2.
+    Image flat(64, 64);
+    const Texture bump(flat, TextureKind::bump);
+    CHECK(probe_plan(bump, ds, dt, 4.0f * texel, {0, 0, 0}).level == 2);
+    CHECK(probe_plan(bump, ds, dt, 4.0f * texel, {0, 0, 0}).frac == Approx(0.0f).margin(1e-5));
     // Degenerate tangents, NaN and zero widths: one probe of level 0.
     for (const ProbePlan& d : {probe_plan(tex, {0, 0, 0}, dt, texel, {0, 0, 0}),
                                probe_plan(tex, ds, ds, texel, {texel, 0, 0}),
