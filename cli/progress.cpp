@@ -27,10 +27,13 @@ ProgressLine::ProgressLine(bool enabled, std::FILE* out, std::chrono::millisecon
 void ProgressLine::update(const SamplingProgress& p) {
     if (!enabled_) return;
     const std::lock_guard lock(mutex_);
+    // Batches finish on several threads: a report counted before the last one drawn can arrive
+    // after it, and would take the line back.
+    if (shown_ && p.samples < shown_samples_) return;
     const auto now = std::chrono::steady_clock::now();
     const bool done = p.samples >= p.expected && p.level + 1 == p.levels;
     if (shown_ && !done && now - last_ < interval_) return;
-    last_ = now, shown_ = true;
+    last_ = now, shown_ = true, shown_samples_ = p.samples;
     last_text_ = progress_text(p, std::chrono::duration<double>(now - start_).count());
     std::fprintf(out_, "\rpips render: %s\x1b[K", last_text_.c_str());
     std::fflush(out_);

@@ -27,7 +27,8 @@ public:
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
 
-    /// From any thread.
+    /// From any thread. A report with fewer samples than the line shows is ignored (it was
+    /// counted before, on another thread).
     void update(const SamplingProgress& p);
     void finish();
     /// The text of the last line drawn (empty before the first).
@@ -39,6 +40,7 @@ private:
     std::chrono::milliseconds interval_;
     mutable std::mutex mutex_;
     bool shown_ = false;
+    std::uint64_t shown_samples_ = 0; ///< the samples of the last line drawn
     std::string last_text_;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_;
 };

@@ -70,3 +70,28 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
     const double summary = double(rays) / report.seconds * 1e-6;
     CHECK(shown == Approx(summary).epsilon(0.10));
 }
+
+TEST_CASE("a progress report counted before the line's last one leaves the line alone",
+          "[cli][progress]") {
+    // Two threads: the one that finished the last batch draws 100%, then the other's earlier
+    // count arrives.
+    char* text = nullptr;
+    std::size_t size = 0;
+    std::FILE* out = open_memstream(&text, &size);
+    REQUIRE(out);
+    {
+        cli::ProgressLine line(true, out, std::chrono::milliseconds(0));
+        SamplingProgress p;
+        p.level = 3, p.levels = 4, p.expected = 100, p.rays = 1000;
+        p.samples = 100;
+        line.update(p);
+        p.samples = 91;
+        line.update(p);
+        CHECK(line.last().find("100%") != std::string::npos);
+        p.samples = 150, p.expected = 200; // a later count moves it on again
+        line.update(p);
+        CHECK(line.last().find(" 75%") != std::string::npos);
+    }
+    std::fclose(out);
+    std::free(text);
+}
