@@ -22,8 +22,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_library(pips_flags INTERFACE)
 # No contraction of a * b + c into fma behind our back: scalar oracles and packet kernels must
 # round alike, so fused multiply-adds are written out (pips::fma) where they are wanted.
-target_compile_options(pips_flags INTERFACE -Wall -Wextra -Wno-psabi -ffp-contract=off
-  $<$<CONFIG:Release>:-O3>)
+# Warnings, -O3 and fp-contract are pips's own: an installed pips (cmake/install.cmake) passes
+# on only the ISA, which fixes the packet width W that its headers and libraries agree on.
+target_compile_options(pips_flags INTERFACE
+  $<BUILD_INTERFACE:-Wall -Wextra -Wno-psabi -ffp-contract=off $<$<CONFIG:Release>:-O3>>)
+set_target_properties(pips_flags PROPERTIES EXPORT_NAME flags)
 if(PIPS_NATIVE)
   target_compile_options(pips_flags INTERFACE -march=native)
 else()
@@ -59,6 +62,9 @@ add_subdirectory(simd)
 add_subdirectory(core)
 add_subdirectory(scene)
 add_subdirectory(cli)
+# cmake --install: the pips executable, the libraries, the public headers and the CMake package
+# (find_package(pips CONFIG) with pips::core and pips::scene; docs/api.md).
+include(cmake/install.cmake)
 
 # ---- fuzzing ----------------------------------------------------------------------------------
 # libFuzzer targets of the .iv and .csg readers (tests/fuzz/), with AddressSanitizer and UBSan.

@@ -2,6 +2,7 @@ file(GLOB_RECURSE PIPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 # core/mpi/ is built only with MPI (PIPS_MPI); pips_core stays free of it.
 list(FILTER PIPS_CORE_SOURCES EXCLUDE REGEX "/core/mpi/")
 add_library(pips_core STATIC ${PIPS_CORE_SOURCES})
+set_target_properties(pips_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(pips_core PUBLIC pips_simd TBB::tbb PRIVATE OpenEXR::OpenEXR PkgConfig::STB)
 if(PIPS_MPI)
   file(GLOB PIPS_MPI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
