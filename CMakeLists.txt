@@ -45,6 +45,7 @@ find_package(xsimd 8.1 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR 3.1 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED) # 2.0.0rc10 in Debian 12; its version "2rc10" compares badly
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # Embree is only the baseline of the kernel benchmarks; without it pips builds all the same.

@@ -1,4 +1,5 @@
-// pips info: statistics of a scene, built-in or read from an .iv file (and its .csg file).
+// pips info: statistics of a scene, built-in or read from an .iv file (and its .csg file) or an
+// .obj mesh.
 
 #include <algorithm>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "core/io/memory.h"
 #include "scene/builtin.h"
 #include "scene/load.h"
+#include "scene/obj_file.h"
 
 namespace pips::cli {
 
@@ -67,7 +69,10 @@ int print_builtin(const std::string& name) {
 void print_description(const scene::Description& d) {
     std::printf("scene       %s\n", d.source.c_str());
     std::printf("csg file    %s\n", d.csg_source.empty() ? "none" : d.csg_source.c_str());
-    std::printf("nodes       %s; USE %d\n", counts(d.stats.nodes).c_str(), d.stats.uses);
+    if (scene::is_obj_path(d.source))
+        std::printf("statements  %s\n", counts(d.stats.nodes).c_str()); // v, vn, vt, f, mtllib
+    else
+        std::printf("nodes       %s; USE %d\n", counts(d.stats.nodes).c_str(), d.stats.uses);
 
     std::size_t vertices = 0, with_normals = 0, with_texcoords = 0, mesh_operands = 0;
     for (const scene::Mesh& m : d.meshes) {
@@ -148,7 +153,7 @@ Run add_info(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("info", "Print statistics of a scene");
     cmd->add_option("scene", o->scene,
                     "Built-in scene name (default: " + scene::builtin_names().front() +
-                        ") or an Open Inventor .iv file")
+                        ") or an Open Inventor .iv file or a Wavefront .obj mesh")
         ->check(non_empty()); // an empty word is a mistake (an unset variable), not the default
     cmd->add_option("--csg", o->csg,
                     "The .csg file of the CSG trees (default: the .iv file's name with .csg, "

@@ -357,7 +357,7 @@ Run add_render(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("render", "Render a scene to image files");
     cmd->add_option("scene", o->scene,
                     "Built-in scene name (default: " + scene::builtin_names().front() +
-                        "; --list shows them) or an Open Inventor .iv file")
+                        "; --list shows them), an Open Inventor .iv file or a Wavefront .obj mesh")
         ->check(non_empty()); // an empty word is a mistake (an unset variable), not the default
     cmd->add_option("-o,--output", o->outputs,
                     "Output file, by extension .png (8-bit sRGB), .exr (half RGB + AOVs) or .ppm; "

@@ -33,6 +33,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 } // namespace
 
 std::string format_warning(const Warning& w) {
+    if (w.pos.line <= 0) return w.file + ": warning: " + w.message; // about the whole file
     return w.file + ":" + std::to_string(w.pos.line) + ":" + std::to_string(w.pos.column) +
            ": warning: " + w.message;
 }

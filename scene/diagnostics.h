@@ -27,7 +27,8 @@ struct Warning {
 /// Receives warnings as they are found; an empty function drops them.
 using WarningSink = std::function<void(const Warning&)>;
 
-/// "file:line:col: warning: message", the form compilers use, so editors can jump to it.
+/// "file:line:col: warning: message", the form compilers use, so editors can jump to it;
+/// "file: warning: message" for a warning about no line of the file (pos.line 0).
 std::string format_warning(const Warning& w);
 
 /// Throws pips::Error("file:line:col: what"). Every read error goes through here.

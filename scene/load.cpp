@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "scene/csg_file.h"
 #include "scene/iv_convert.h"
+#include "scene/obj_file.h"
 
 namespace pips::scene {
 
@@ -110,6 +111,12 @@ Description load_scene_text(const std::filesystem::path& iv_path, std::string_vi
 Description load_scene(const std::filesystem::path& iv_path,
                        const std::optional<std::filesystem::path>& csg_path,
                        const WarningSink& warn, const ReadLimits& limits) {
+    if (is_obj_path(iv_path)) {
+        if (csg_path)
+            throw Error(iv_path.string() +
+                        ": an OBJ mesh takes no .csg file (those are for .iv scenes)");
+        return load_obj(iv_path, warn, limits);
+    }
     Description d = [&] {
         const FileBytes text(iv_path);
         return read_iv(text.view(), iv_path.string(), iv_path.parent_path(), limits, warn);

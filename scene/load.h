@@ -11,10 +11,11 @@
 
 namespace pips::scene {
 
-/// Reads `iv_path` and builds its Description. The CSG trees come from `csg_path` when given
-/// (it must exist), else from the file of the same stem with extension .csg beside the scene
-/// when there is one. Warnings go to `warn`. Throws pips::Error, naming the file (and line and
-/// column), for anything unreadable or malformed; there is no partial result.
+/// Reads `iv_path` and builds its Description; a path ending in .obj is read as a Wavefront OBJ
+/// mesh instead (scene/obj_file.h), which takes no csg_path. The CSG trees come from `csg_path`
+/// when given (it must exist), else from the file of the same stem with extension .csg beside the
+/// scene when there is one. Warnings go to `warn`. Throws pips::Error, naming the file (and line
+/// and column), for anything unreadable or malformed; there is no partial result.
 Description load_scene(const std::filesystem::path& iv_path,
                        const std::optional<std::filesystem::path>& csg_path = {},
                        const WarningSink& warn = {}, const ReadLimits& limits = {});

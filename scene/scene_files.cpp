@@ -7,11 +7,15 @@
 
 #include "core/error.h"
 #include "scene/load.h"
+#include "scene/obj_file.h"
 
 namespace pips::scene {
 
 SceneFiles read_scene_files(const std::filesystem::path& iv_path, const WarningSink& warn,
                             Description* scene) {
+    if (is_obj_path(iv_path))
+        throw Error("'" + iv_path.string() +
+                    "' is an OBJ mesh: scenes are sent to the ranks as .iv files only");
     SceneFiles f;
     f.iv_path = iv_path.string();
     f.iv_text = read_file_bytes(iv_path);

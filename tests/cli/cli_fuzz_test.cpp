@@ -5,6 +5,7 @@
 // option or the file, and no file left behind.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -126,6 +127,48 @@ const fs::path& fixtures() {
     return dir;
 }
 
+/// OBJ meshes each positional is given too (written into the fixtures' folder): malformed ones
+/// that must fail with one line naming the file, and well-formed ones that must not crash.
+std::vector<std::pair<std::string, std::string>> obj_files() {
+    const fs::path d = fixtures();
+    const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    std::string polygon;
+    for (int i = 0; i < 300; ++i)
+        polygon += "v " + std::to_string(std::cos(i * 0.021)) + " " +
+                   std::to_string(std::sin(i * 0.021)) + " 0\n";
+    polygon += "f";
+    for (int i = 1; i <= 300; ++i) polygon.append(1, ' ').append(std::to_string(i));
+    const std::vector<std::pair<std::string, std::string>> files = {
+        {"an .obj with a face index 0", triangle + "f 0 1 2\n"},
+        {"an .obj naming a vertex past its last", triangle + "f 1 2 4\n"},
+        {"an .obj with a relative index before its first vertex", triangle + "f -1 -2 -9\n"},
+        {"an .obj with a huge face index", triangle + "f 1 2 99999999999999999999\n"},
+        {"an .obj with a non-numeric face", triangle + "f a b c\n"},
+        {"an .obj naming a normal past its last", triangle + "vn 0 0 1\nf 1//1 2//1 3//2\n"},
+        {"an .obj with a vertex of 1e999", "v 1e999 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+        {"an .obj with vertices only", triangle},
+        {"an empty .obj", ""},
+        {"an .obj of binary bytes", std::string("\xff\xfe\0f 1 2\x80\nf\n\0\0", 14)},
+        {"an .obj with a missing .mtl", "mtllib none.mtl\nusemtl red\n" + triangle + "f 1 2 3\n"},
+        {"an .obj whose map_Kd is missing",
+         "mtllib maps.mtl\nusemtl m\n" + triangle + "vt 0 0\nf 1/1 2/1 3/1\n"},
+        {"an .obj of one 300-corner face", polygon + "\n"},
+        {"an .obj without a final newline", triangle + "f 1 2 3"},
+    };
+    {
+        std::ofstream mtl(d / "maps.mtl", std::ios::binary);
+        mtl << "newmtl m\nKd 1 0 0\nmap_Kd no-such-texture.png\n";
+    }
+    std::vector<std::pair<std::string, std::string>> cases;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const fs::path p = d / ("mesh" + std::to_string(i) + ".obj");
+        std::ofstream(p, std::ios::binary) << files[i].second;
+        cases.push_back({files[i].first, p.string()});
+    }
+    cases.push_back({"a missing .obj", "OUT/missing.obj"});
+    return cases;
+}
+
 std::map<std::string, Base> bases() {
     const std::string a = (fixtures() / "a.ppm").string(), b = (fixtures() / "b.ppm").string();
     return {
@@ -220,6 +263,7 @@ Tally fuzz_subcommand(const std::string& sub) {
             for (const auto& [what, v] : bad_values()) with(what, v);
             with("a folder", "OUT");
             with("a missing file", "OUT/missing.iv");
+            for (const auto& [what, path] : obj_files()) with(what, path);
             with("/dev/null", "/dev/null");
             with("a folder nobody may write", "/proc/pips-fuzz");
             if (::geteuid() != 0) with("a read-only folder", "OUT/read-only/x");

@@ -1,0 +1,26 @@
+#pragma once
+// Wavefront OBJ meshes (and their .mtl materials) as a scene Description, read with
+// tinyobjloader. What maps onto pips's materials is in docs/scene-format.md ("OBJ meshes").
+
+#include <filesystem>
+
+#include "scene/description.h"
+#include "scene/read_limits.h"
+
+namespace pips::scene {
+
+/// Whether the file is read as OBJ: its extension is .obj, in any case.
+bool is_obj_path(const std::filesystem::path& path);
+
+/// Reads the OBJ file and the .mtl files its mtllib lines name (beside it) into a Description:
+/// one Mesh per OBJ object or group, polygons fan-triangulated as written (counter-clockwise is
+/// the front), normals and texture coordinates where every corner of a mesh has them, and
+/// no camera or lights (compile_scene then frames the mesh from +z with a headlight). Faces
+/// without a material get Inventor's default one. Throws pips::Error naming the file (and line,
+/// where there is one) for an unreadable file, a malformed face, an index outside the file's
+/// vertices, a non-finite vertex, no faces at all, or more triangles than limits allow; a
+/// missing .mtl file or an unknown material name is a warning.
+Description load_obj(const std::filesystem::path& path, const WarningSink& warn = {},
+                     const ReadLimits& limits = {});
+
+} // namespace pips::scene

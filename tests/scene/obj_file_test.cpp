@@ -1,0 +1,205 @@
+// scene/obj_file.h: OBJ meshes and their .mtl materials as a Description, the framing
+// compile_scene gives them, and one-line errors with the file and line.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "scene/compile.h"
+#include "scene/load.h"
+#include "scene/obj_file.h"
+#include "tests/support/run_pips.h"
+#include "tests/support/scene_text.h"
+
+#include "catch2/catch.hpp"
+
+using namespace pips;
+namespace fs = std::filesystem;
+using pips::test::error_of;
+
+namespace {
+
+fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = test::scratch_dir("obj_file") / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+// A unit quad in z = 0 (one 4-corner face, fanned into two triangles) and a triangle above it,
+// in two groups, with normals, texture coordinates and two materials.
+const char* kQuadObj = R"(# two groups
+mtllib quad.mtl
+v 0 0 0
+v 1 0 0
+v 1 1 0
+v 0 1 0
+v 0 0 1
+v 1 0 1
+v 0 1 1
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+vn 0 0 2
+g floor
+usemtl red
+f 1/1/1 2/2/1 3/3/1 4/4/1
+g roof
+usemtl shiny
+f 5 6 7
+)";
+
+const char* kQuadMtl = R"(newmtl red
+Kd 0.8 0.1 0.1
+Ks 0 0 0
+Ns 64
+d 1
+illum 2
+map_Kd red.png
+newmtl shiny
+Kd 0.2 0.2 0.2
+Ks 0.5 0.5 0.5
+Ns 1000
+d 0.25
+Ni 1.33
+illum 3
+map_bump -bm 2 bumps.png
+)";
+
+} // namespace
+
+TEST_CASE("OBJ groups become meshes with fanned polygons, normals and texture coordinates",
+          "[scene][obj]") {
+    write("quad.mtl", kQuadMtl);
+    const fs::path obj = write("quad.obj", kQuadObj);
+    CHECK(scene::is_obj_path(obj));
+    CHECK(scene::is_obj_path("X.OBJ"));
+    CHECK_FALSE(scene::is_obj_path("x.iv"));
+    const scene::Description d = scene::load_scene(obj);
+    REQUIRE(d.meshes.size() == 2);
+    const scene::Mesh& floor = d.meshes[0];
+    CHECK(floor.name == "floor");
+    CHECK(floor.pos.line == 17); // its first face
+    REQUIRE(floor.triangles.size() == 2);
+    CHECK(floor.positions.size() == 4); // only the vertices the mesh uses
+    // The fan from the first corner: (1 2 3) and (1 3 4).
+    CHECK(floor.positions[floor.triangles[1][2]].y == 1.0f);
+    CHECK(floor.positions[floor.triangles[1][2]].x == 0.0f);
+    REQUIRE(floor.normals.size() == 1);
+    CHECK(floor.normals[0].z == 1.0f); // made unit length
+    REQUIRE(floor.texcoords.size() == 4);
+    CHECK(floor.texcoords[floor.texcoord_indices[0][1]].x == 1.0f);
+    const scene::Mesh& roof = d.meshes[1];
+    CHECK(roof.normals.empty()); // no vn: flat
+    CHECK(roof.texcoords.empty());
+    CHECK(d.triangle_count() == 3);
+    CHECK_FALSE(d.camera);
+    CHECK(d.lights.empty());
+    CHECK(d.stats.nodes.at("f") == 2);
+    CHECK(d.stats.nodes.at("v") == 7);
+    CHECK(d.stats.nodes.at("mtllib") == 1);
+}
+
+TEST_CASE("OBJ materials map Kd, Ks, Ns, d, Ni, illum, map_Kd and map_bump onto ours",
+          "[scene][obj]") {
+    write("quad.mtl", kQuadMtl);
+    const scene::Description d = scene::load_scene(write("quad.obj", kQuadObj));
+    REQUIRE(d.materials.size() == 2);
+    const scene::Material& red = d.materials[d.meshes[0].triangle_materials[0]];
+    CHECK(red.name == "red");
+    CHECK(red.diffuse.x == Approx(0.8f));
+    CHECK(red.shininess == Approx(0.5f)); // Ns 64 of 128
+    CHECK(red.transparency == 0.0f);
+    CHECK(red.reflectivity.x == 0.0f); // illum 2: no mirror
+    const scene::TextureMap& kd = red.map(scene::MapSlot::diffuse);
+    CHECK(fs::path(kd.path).filename() == "red.png");
+    CHECK(fs::path(kd.path).parent_path() == test::scratch_dir("obj_file"));
+    CHECK(kd.mode == scene::MapMode::modulate);
+    const scene::Material& shiny = d.materials[d.meshes[1].triangle_materials[0]];
+    CHECK(shiny.shininess == 1.0f); // Ns 1000, clamped
+    CHECK(shiny.transparency == Approx(0.75f));
+    CHECK(shiny.index_of_refraction == Approx(1.33f));
+    CHECK(shiny.reflectivity.y == Approx(0.5f)); // illum 3: Ks is the mirror's weight
+    CHECK(fs::path(shiny.map(scene::MapSlot::bump).path).filename() == "bumps.png");
+    CHECK(shiny.bump_scale == Approx(0.02f)); // -bm 2 times the default 0.01
+}
+
+TEST_CASE("an OBJ without materials gets the default one, and a missing .mtl is a warning",
+          "[scene][obj]") {
+    std::vector<scene::Warning> warnings;
+    const fs::path obj =
+        write("nomtl.obj", "mtllib gone.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const scene::Description d =
+        scene::load_obj(obj, [&](const scene::Warning& w) { warnings.push_back(w); });
+    REQUIRE(d.materials.size() == 1);
+    CHECK(d.materials[0].diffuse.x == Approx(0.8f)); // Inventor's default
+    CHECK(d.meshes[0].triangle_materials[0] == 0);
+    REQUIRE_FALSE(warnings.empty());
+    CHECK(warnings[0].message.find("gone.mtl") != std::string::npos);
+    CHECK(scene::format_warning(warnings[0]).rfind(obj.string() + ": warning: ", 0) == 0);
+}
+
+TEST_CASE("an OBJ mesh without camera or lights is framed from +z with a headlight",
+          "[scene][obj]") {
+    // A quad at z = -10, 4 wide: the view is along -z at it, and a ray down the middle hits it.
+    const scene::Description d = scene::load_obj(
+        write("far.obj", "v -2 -2 -10\nv 2 -2 -10\nv 2 2 -10\nv -2 2 -10\nf 1 2 3 4\n"));
+    const World w = scene::compile_scene(d);
+    CHECK(w.camera.position.z > -10.0f);
+    CHECK(w.camera.forward.z == Approx(-1.0f));
+    REQUIRE(w.lights.size() == 1);
+    const Hit h = w.geometry.intersect1(
+        Ray{w.camera.position, w.camera.forward, 0.0f, std::numeric_limits<float>::infinity()});
+    CHECK(h.prim >= 0);
+    CHECK(h.t == Approx(w.camera.position.z + 10.0f));
+}
+
+TEST_CASE("OBJ errors name the file and the line", "[scene][obj]") {
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    auto error = [](const std::string& name, const std::string& text) {
+        const fs::path p = write(name, text);
+        return error_of([&] { scene::load_scene(p); }).substr(p.string().size());
+    };
+    CHECK(error("e1.obj", tri + "f 1 2 4\n") ==
+          ":4:1: a face names a vertex outside the 3 written before it");
+    CHECK(error("e2.obj", tri + "\n\nf 1 2 -4\n") ==
+          ":6:1: a face names a vertex outside the 3 written before it");
+    CHECK(error("e3.obj", tri + "f 0 1 2\n") ==
+          ":4:1: a face corner is 0 or not a number (OBJ counts vertices from 1)");
+    CHECK(error("e4.obj", tri + "vn 0 0 1\nf 1//1 2//2 3//1\n") ==
+          ":5:1: a face names a normal outside the 1 written before it");
+    CHECK(error("e5.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n") ==
+          ":2:1: vertex 2 is not finite");
+    CHECK(error("e6.obj", tri) == ": no faces (an OBJ mesh needs 'f' lines)");
+    CHECK(error("e7.obj", "") == ": no faces (an OBJ mesh needs 'f' lines)");
+    const fs::path missing = test::scratch_dir("obj_file") / "missing.obj";
+    std::string cannot_read = "cannot read '";
+    cannot_read += missing.string();
+    cannot_read += "': No such file or directory";
+    CHECK(error_of([&] { scene::load_scene(missing); }) == cannot_read);
+    CHECK(error_of([&] {
+              scene::load_scene(write("e8.obj", tri + "f 1 2 3\n"), "x.csg");
+          }).find(": an OBJ mesh takes no .csg file (those are for .iv scenes)") !=
+          std::string::npos);
+    scene::ReadLimits limits;
+    limits.max_triangles = 1;
+    CHECK(error_of([&] {
+              scene::load_obj(write("e9.obj", tri + "f 1 2 3\nf 3 2 1\n"), {}, limits);
+          }).find("2 triangles, more than the 1 a scene may hold") != std::string::npos);
+}
+
+TEST_CASE("an OBJ face of 300 corners is fanned into 298 triangles", "[scene][obj]") {
+    // tinyobjloader counts a face's corners in a byte: 300 would wrap to 44.
+    std::string text;
+    for (int i = 0; i < 300; ++i)
+        text += "v " + std::to_string(std::cos(i * 0.02)) + " " +
+                std::to_string(std::sin(i * 0.02)) + " 0\n";
+    text += "f";
+    for (int i = 1; i <= 300; ++i) text.append(1, ' ').append(std::to_string(i));
+    const scene::Description d = scene::load_obj(write("big.obj", text + "\n"));
+    REQUIRE(d.meshes.size() == 1);
+    CHECK(d.meshes[0].triangles.size() == 298);
+    CHECK(d.meshes[0].triangles.back()[2] == 299);
+}
