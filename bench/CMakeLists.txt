@@ -1,6 +1,7 @@
 file(GLOB PIPS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pips_bench ${PIPS_BENCH_SOURCES})
-target_link_libraries(pips_bench PRIVATE pips_scene benchmark::benchmark benchmark::benchmark_main)
+# bench/main.cpp is the main: Google Benchmark's, plus --mesh and --write-obj.
+target_link_libraries(pips_bench PRIVATE pips_scene benchmark::benchmark)
 if(embree_FOUND)
   target_link_libraries(pips_bench PRIVATE embree)
   target_compile_definitions(pips_bench PRIVATE PIPS_HAVE_EMBREE=1)
@@ -11,4 +12,11 @@ endif()
 if(PIPS_MPI)
   add_executable(pips_bench_mpi ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_bench.cpp)
   target_link_libraries(pips_bench_mpi PRIVATE pips_scene pips_mpi benchmark::benchmark)
+endif()
+
+# pips_bench --mesh on a generated mesh (the card pile written as OBJ), with the report's table.
+if(PIPS_BUILD_TESTS)
+  add_test(NAME bench_mesh COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/bench/mesh_bench_test.py
+    $<TARGET_FILE:pips_bench> ${CMAKE_CURRENT_BINARY_DIR}/mesh_test)
+  set_tests_properties(bench_mesh PROPERTIES TIMEOUT 600)
 endif()

@@ -1,13 +1,16 @@
-// Ray throughput on the card piles: trace/<scene>/<rays>/<kernel>, closest hit for primary and
-// incoherent rays and any hit for shadow rays, by pips' single-ray (pips1) and packet (pipsK,
-// K = W) kernels and by Embree's rtcIntersect1/16 and rtcOccluded1/16 (embree1, embree16) on
-// the same triangles and rays, with 1 and 2 threads each taking an equal share of the packets.
+// Ray throughput on the card piles: trace/<scene>/<rays>/<kernel>, and on meshes given with
+// pips_bench --mesh FILE.obj: mesh/<stem>/<rays>/<kernel> (bench/mesh_scene.h). Closest hit for
+// primary and incoherent rays and any hit for shadow rays, by pips' single-ray (pips1) and packet
+// (pipsK, K = W) kernels and by Embree's rtcIntersect1/16 and rtcOccluded1/16 (embree1, embree16)
+// on the same triangles and rays, with 1 and 2 threads each taking an equal share of the packets.
 //
 // Before a kernel is timed its results over the whole ray set are compared with pips' scalar
 // reference (Geometry::intersect1 / occluded1): pips kernels must find exactly the reference's
 // hit count and the same primitive (or occlusion answer) for at least 99.99% of the rays;
 // Embree, whose triangle test is not watertight, must come within 0.01% of the hit count. Both
 // must match the sum of hit distances over rays that both hit to a relative 1e-4.
+
+#include "bench/trace_bench.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,8 +25,10 @@
 
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
+#include "bench/mesh_scene.h"
 #include "bench/ray_sets.h"
 #include "bench/trace_check.h"
+#include "core/error.h"
 
 namespace pips::bench {
 
@@ -51,7 +56,6 @@ bool any_hit(RaySet set) {
 /// A scene with everything its trace benchmarks share: the pips and Embree acceleration
 /// structures, the ray sets and the reference results.
 struct TraceScene {
-    const CardPile* pile = nullptr;
     Geometry geometry;
 #if defined(PIPS_HAVE_EMBREE)
     std::unique_ptr<EmbreeScene> embree;
@@ -67,27 +71,52 @@ struct TraceScene {
     }
 };
 
-std::unique_ptr<TraceScene> make_trace_scene(std::string_view name) {
+/// The triangles a trace scene is made of, with the camera of its primary rays, the light of its
+/// shadow rays and the box its incoherent rays start in.
+struct TraceSource {
+    const GeometryInput* input = nullptr;
+    Camera camera;
+    Vec3 light;
+    AABB ray_bounds;
+};
+
+/// The meshes given with --mesh, by their key "mesh:<stem>" (card piles are keyed by name).
+std::map<std::string, MeshScene, std::less<>>& meshes() {
+    static std::map<std::string, MeshScene, std::less<>> loaded;
+    return loaded;
+}
+constexpr std::string_view kMeshKey = "mesh:";
+
+TraceSource source_of(std::string_view key) {
+    if (key.substr(0, kMeshKey.size()) == kMeshKey) {
+        const MeshScene& m = meshes().at(std::string(key));
+        return {&m.input, m.camera, m.light, m.bounds};
+    }
+    const CardPile& pile = cached_card_pile(key);
+    return {&pile.input, pile.camera, pile.light, pile.card_bounds};
+}
+
+std::unique_ptr<TraceScene> make_trace_scene(std::string_view key) {
     auto s = std::make_unique<TraceScene>();
-    s->pile = &cached_card_pile(name);
-    const CardPile& pile = *s->pile;
-    s->geometry = Geometry::build(pile.input);
+    const TraceSource source = source_of(key);
+    const GeometryInput& input = *source.input;
+    s->geometry = Geometry::build(input);
 #if defined(PIPS_HAVE_EMBREE)
-    s->embree = std::make_unique<EmbreeScene>(pile.input.triangles);
+    s->embree = std::make_unique<EmbreeScene>(input.triangles);
 #endif
-    s->rays[int(RaySet::primary)] = primary_rays(pile.camera, kPrimaryWidth, kPrimaryHeight);
+    s->rays[int(RaySet::primary)] = primary_rays(source.camera, kPrimaryWidth, kPrimaryHeight);
     s->rays[int(RaySet::incoherent)] =
-        incoherent_rays(pile.card_bounds, kIncoherentCount, kIncoherentSeed);
+        incoherent_rays(source.ray_bounds, kIncoherentCount, kIncoherentSeed);
     for (RaySet set : {RaySet::primary, RaySet::incoherent})
         s->reference[int(set)] = reference_results(s->geometry, s->rays_of(set), false);
     s->rays[int(RaySet::shadow)] = shadow_rays(
-        s->rays_of(RaySet::primary), s->reference_of(RaySet::primary).hits, pile.input, pile.light);
+        s->rays_of(RaySet::primary), s->reference_of(RaySet::primary).hits, input, source.light);
     s->reference[int(RaySet::shadow)] =
         reference_results(s->geometry, s->rays_of(RaySet::shadow), true);
     return s;
 }
 
-/// The scene of that name, built on first use (the first caller builds while others wait).
+/// The scene of that key, built on first use (the first caller builds while others wait).
 const TraceScene& trace_scene(std::string_view name) {
     static std::mutex mutex;
     static std::map<std::string, std::unique_ptr<TraceScene>, std::less<>> scenes;
@@ -227,6 +256,19 @@ std::string cpu_model() {
     return "unknown";
 }
 
+void register_scene(const std::string& prefix, std::string_view scene, std::string_view key) {
+    for (RaySet set : kRaySets)
+        for (Kernel kernel : kKernels) {
+            const std::string name =
+                prefix + "/" + std::string(scene) + "/" + name_of(set) + "/" + name_of(kernel);
+            benchmark::RegisterBenchmark(name.c_str(), trace_benchmark, key, set, kernel)
+                ->Threads(1)
+                ->Threads(2)
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+        }
+}
+
 bool register_trace_benchmarks() {
     benchmark::AddCustomContext("cpu_model", cpu_model());
 #if defined(__clang__)
@@ -240,21 +282,25 @@ bool register_trace_benchmarks() {
     benchmark::AddCustomContext("embree", embree_summary());
 #endif
     for (const CardPileScene& scene : kCardPileScenes)
-        for (RaySet set : kRaySets)
-            for (Kernel kernel : kKernels) {
-                const std::string name =
-                    "trace/" + std::string(scene.name) + "/" + name_of(set) + "/" + name_of(kernel);
-                benchmark::RegisterBenchmark(name.c_str(), trace_benchmark, scene.name, set, kernel)
-                    ->Threads(1)
-                    ->Threads(2)
-                    ->UseRealTime()
-                    ->Unit(benchmark::kMillisecond);
-            }
+        register_scene("trace", scene.name, scene.name);
     return true;
 }
 
 [[maybe_unused]] const bool registered = register_trace_benchmarks();
 
 } // namespace
+
+void register_mesh_benchmarks(const std::string& path) {
+    MeshScene mesh = load_mesh_scene(path);
+    const std::string key = std::string(kMeshKey) + mesh.name;
+    if (meshes().count(key))
+        throw Error("two meshes named '" + mesh.name +
+                    "': the benchmarks' names need their "
+                    "files' stems to differ");
+    const std::string name = mesh.name;
+    const auto& stored = *meshes().emplace(key, std::move(mesh)).first;
+    // The benchmark keeps a view of the key: the map's, which lives as long as the process.
+    register_scene("mesh", name, stored.first);
+}
 
 } // namespace pips::bench

@@ -1,0 +1,74 @@
+// pips_bench: Google Benchmark's main, with two options of its own, taken out before Google
+// Benchmark reads the rest:
+//   --mesh FILE.obj      the trace suite on that mesh too (mesh/<stem>/...); repeatable. Without
+//                        a --benchmark_filter only the mesh benchmarks run.
+//   --write-obj PILE F   writes card pile PILE (cards7, cards7_fine) as OBJ file F, cards only
+//                        (not the table), and exits: a mesh to try --mesh on.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/card_pile.h"
+#include "bench/mesh_scene.h"
+#include "bench/trace_bench.h"
+
+int main(int argc, char** argv) {
+    std::vector<char*> rest = {argv[0]};
+    std::vector<std::string> meshes;
+    std::string pile, obj;
+    bool filtered = false;
+    try {
+        for (int i = 1; i < argc; ++i) {
+            const std::string_view a = argv[i];
+            if (a == "--mesh" || a == "--write-obj") {
+                const int values = a == "--mesh" ? 1 : 2;
+                if (i + values >= argc) {
+                    std::fprintf(stderr, "pips_bench: %s needs %s\n", argv[i],
+                                 values == 1 ? "a file" : "a card pile and a file");
+                    return 2;
+                }
+                if (a == "--mesh") {
+                    meshes.push_back(argv[++i]);
+                } else {
+                    pile = argv[++i];
+                    obj = argv[++i];
+                }
+                continue;
+            }
+            if (a.rfind("--mesh=", 0) == 0) {
+                meshes.push_back(std::string(a.substr(7)));
+                continue;
+            }
+            filtered |= a.rfind("--benchmark_filter", 0) == 0;
+            rest.push_back(argv[i]);
+        }
+        if (!obj.empty()) {
+            const pips::bench::CardPile& p = pips::bench::cached_card_pile(pile);
+            // The table's two triangles come last: a mesh framed on its own is the cards alone.
+            std::vector<pips::TriangleInput> cards(p.input.triangles.begin(),
+                                                   p.input.triangles.end() - 2);
+            pips::bench::write_obj(cards, obj);
+            std::printf("pips_bench: wrote %zu triangles of %s to %s\n", cards.size(), pile.c_str(),
+                        obj.c_str());
+            return 0;
+        }
+        for (const std::string& m : meshes) pips::bench::register_mesh_benchmarks(m);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "pips_bench: %s\n", e.what());
+        return 1;
+    }
+    static char mesh_filter[] = "--benchmark_filter=^mesh/";
+    if (!meshes.empty() && !filtered) rest.push_back(mesh_filter);
+    int count = int(rest.size());
+    rest.push_back(nullptr);
+    benchmark::Initialize(&count, rest.data());
+    if (benchmark::ReportUnrecognizedArguments(count, rest.data())) return 2;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
