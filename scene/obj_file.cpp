@@ -92,7 +92,13 @@ public:
                     std::string* err) override {
         std::string bytes;
         try {
-            bytes = read_file_bytes(folder_ / name);
+            // Regular files only: a name such as /dev/zero would never end.
+            const fs::path path = folder_ / name;
+            std::error_code ec;
+            if (fs::exists(path, ec) && !fs::is_regular_file(path, ec) &&
+                !fs::is_directory(path, ec))
+                throw Error("cannot read '" + path.string() + "': not a regular file");
+            bytes = read_file_bytes(path);
         } catch (const Error& e) {
             if (warn_) warn_({obj_, {}, std::string(e.what()) + "; default materials used"});
             return false;
@@ -285,8 +291,11 @@ bool is_obj_path(const fs::path& path) {
 }
 
 Description load_obj(const fs::path& path, const WarningSink& warn, const ReadLimits& limits) {
-    const std::string file = path.string();
-    const std::string text = read_file_bytes(path);
+    return read_obj(read_file_bytes(path), path.string(), path.parent_path(), warn, limits);
+}
+
+Description read_obj(std::string_view text, const std::string& file, const fs::path& folder,
+                     const WarningSink& warn, const ReadLimits& limits) {
     const ObjLines lines = scan_lines(text);
     // Bounded before tinyobjloader stores anything: each face of n corners is n - 2 triangles.
     std::size_t triangles = 0;
@@ -299,8 +308,8 @@ Description load_obj(const fs::path& path, const WarningSink& warn, const ReadLi
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warnings, err;
-    MtlFiles mtl(path.parent_path(), file, warn);
-    std::istringstream in(text);
+    MtlFiles mtl(folder, file, warn);
+    std::istringstream in{std::string(text)};
     // Polygons stay whole (triangulate false): they are fanned below, as the .iv reader does.
     if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warnings, &err, &in, &mtl, false))
         fail_parse(file, err);
@@ -327,8 +336,7 @@ Description load_obj(const fs::path& path, const WarningSink& warn, const ReadLi
 
     Description d;
     d.source = file;
-    for (const tinyobj::material_t& m : materials)
-        d.materials.push_back(material(m, path.parent_path(), file));
+    for (const tinyobj::material_t& m : materials) d.materials.push_back(material(m, folder, file));
     const std::uint32_t default_material = std::uint32_t(d.materials.size());
     bool uses_default = false;
 

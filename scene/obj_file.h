@@ -3,6 +3,8 @@
 // tinyobjloader. What maps onto pips's materials is in docs/scene-format.md ("OBJ meshes").
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "scene/description.h"
 #include "scene/read_limits.h"
@@ -21,6 +23,12 @@ bool is_obj_path(const std::filesystem::path& path);
 /// vertices, a non-finite vertex, no faces at all, or more triangles than limits allow; a
 /// missing .mtl file or an unknown material name is a warning.
 Description load_obj(const std::filesystem::path& path, const WarningSink& warn = {},
+                     const ReadLimits& limits = {});
+
+/// load_obj from the file's bytes: `file` names it in errors, and the .mtl files are read from
+/// `folder` (texture maps are resolved against it too).
+Description read_obj(std::string_view text, const std::string& file,
+                     const std::filesystem::path& folder, const WarningSink& warn = {},
                      const ReadLimits& limits = {});
 
 } // namespace pips::scene

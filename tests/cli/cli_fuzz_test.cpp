@@ -5,7 +5,6 @@
 // option or the file, and no file left behind.
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +25,7 @@
 #include "cli/app.h"
 #include "cli/numbers.h"
 #include "core/image/image_io.h"
+#include "tests/support/obj_text.h"
 #include "tests/support/run_pips.h"
 
 #include "catch2/catch.hpp"
@@ -132,12 +132,7 @@ const fs::path& fixtures() {
 std::vector<std::pair<std::string, std::string>> obj_files() {
     const fs::path d = fixtures();
     const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    std::string polygon;
-    for (int i = 0; i < 300; ++i)
-        polygon += "v " + std::to_string(std::cos(i * 0.021)) + " " +
-                   std::to_string(std::sin(i * 0.021)) + " 0\n";
-    polygon += "f";
-    for (int i = 1; i <= 300; ++i) polygon.append(1, ' ').append(std::to_string(i));
+    const std::string polygon = test::obj_polygon(300, 0.021);
     const std::vector<std::pair<std::string, std::string>> files = {
         {"an .obj with a face index 0", triangle + "f 0 1 2\n"},
         {"an .obj naming a vertex past its last", triangle + "f 1 2 4\n"},

@@ -13,16 +13,20 @@ set(PIPS_SCENE_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/scene/iv_lexer.cpp
   ${PROJECT_SOURCE_DIR}/scene/iv_nodes.cpp
   ${PROJECT_SOURCE_DIR}/scene/iv_parser.cpp
-  ${PROJECT_SOURCE_DIR}/scene/name_flags.cpp)
+  ${PROJECT_SOURCE_DIR}/scene/load.cpp
+  ${PROJECT_SOURCE_DIR}/scene/name_flags.cpp
+  ${PROJECT_SOURCE_DIR}/scene/obj_file.cpp)
 set(PIPS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer)
 # simd/ has GCC-only warning pragmas that clang reports as unknown.
 set(PIPS_FUZZ_COMPILE_FLAGS ${PIPS_FUZZ_FLAGS} -Wno-unknown-warning-option)
-# The readers once, shared by both targets.
+# The readers once, shared by the three targets.
 add_library(pips_fuzz_readers OBJECT ${PIPS_SCENE_READER_SOURCES})
-target_link_libraries(pips_fuzz_readers PUBLIC pips_simd)
+# The OBJ reader's tinyobjloader is Debian's build, not instrumented: a crash in it still ends
+# the run, but libFuzzer steers by coverage of our code only.
+target_link_libraries(pips_fuzz_readers PUBLIC pips_simd tinyobjloader::tinyobjloader)
 target_compile_options(pips_fuzz_readers PUBLIC ${PIPS_FUZZ_COMPILE_FLAGS})
-foreach(reader iv csg)
+foreach(reader iv csg obj)
   add_executable(pips_fuzz_${reader} ${reader}_fuzz.cpp)
   target_link_libraries(pips_fuzz_${reader} PRIVATE pips_fuzz_readers)
   target_link_options(pips_fuzz_${reader} PRIVATE ${PIPS_FUZZ_FLAGS})

@@ -1,15 +1,16 @@
 // scene/obj_file.h: OBJ meshes and their .mtl materials as a Description, the framing
 // compile_scene gives them, and one-line errors with the file and line.
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "scene/compile.h"
 #include "scene/load.h"
 #include "scene/obj_file.h"
+#include "tests/support/obj_text.h"
 #include "tests/support/run_pips.h"
 #include "tests/support/scene_text.h"
 
@@ -139,6 +140,15 @@ TEST_CASE("an OBJ without materials gets the default one, and a missing .mtl is 
     REQUIRE_FALSE(warnings.empty());
     CHECK(warnings[0].message.find("gone.mtl") != std::string::npos);
     CHECK(scene::format_warning(warnings[0]).rfind(obj.string() + ": warning: ", 0) == 0);
+    // A device is not read (/dev/zero would never end): a warning too.
+    warnings.clear();
+    const scene::Description z =
+        scene::read_obj("mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "zero.obj", ".",
+                        [&](const scene::Warning& w) { warnings.push_back(w); });
+    CHECK(z.meshes.size() == 1);
+    REQUIRE_FALSE(warnings.empty());
+    CHECK(warnings[0].message == "cannot read '/dev/zero': not a regular file; default materials "
+                                 "used");
 }
 
 TEST_CASE("an OBJ mesh without camera or lights is framed from +z with a headlight",
@@ -192,14 +202,21 @@ TEST_CASE("OBJ errors name the file and the line", "[scene][obj]") {
 
 TEST_CASE("an OBJ face of 300 corners is fanned into 298 triangles", "[scene][obj]") {
     // tinyobjloader counts a face's corners in a byte: 300 would wrap to 44.
-    std::string text;
-    for (int i = 0; i < 300; ++i)
-        text += "v " + std::to_string(std::cos(i * 0.02)) + " " +
-                std::to_string(std::sin(i * 0.02)) + " 0\n";
-    text += "f";
-    for (int i = 1; i <= 300; ++i) text.append(1, ' ').append(std::to_string(i));
+    const std::string text = test::obj_polygon(300, 0.02);
     const scene::Description d = scene::load_obj(write("big.obj", text + "\n"));
     REQUIRE(d.meshes.size() == 1);
     CHECK(d.meshes[0].triangles.size() == 298);
     CHECK(d.meshes[0].triangles.back()[2] == 299);
+}
+
+TEST_CASE("an OBJ mesh read from memory names the file given and finds its .mtl in the folder",
+          "[scene][obj]") {
+    write("quad.mtl", kQuadMtl);
+    const scene::Description d =
+        scene::read_obj(kQuadObj, "memory.obj", test::scratch_dir("obj_file"));
+    CHECK(d.source == "memory.obj");
+    REQUIRE(d.materials.size() == 2);
+    CHECK(d.materials[0].name == "red");
+    CHECK(error_of([] { scene::read_obj("v 0 0 0\nf 1 1 2\n", "memory.obj", "nowhere"); }) ==
+          "memory.obj:2:1: a face names a vertex outside the 1 written before it");
 }
