@@ -127,6 +127,14 @@ const fs::path& fixtures() {
     return dir;
 }
 
+/// Writes a fixture all at once: the fuzz tests of several subcommands run in parallel, each
+/// writing the same fixtures, and none may read another's half-written file.
+void write_fixture(const fs::path& path, const std::string& text) {
+    const fs::path temp = path.string() + ".tmp." + std::to_string(::getpid());
+    std::ofstream(temp, std::ios::binary) << text;
+    fs::rename(temp, path);
+}
+
 /// OBJ meshes each positional is given too (written into the fixtures' folder): malformed ones
 /// that must fail with one line naming the file, and well-formed ones that must not crash.
 std::vector<std::pair<std::string, std::string>> obj_files() {
@@ -150,14 +158,11 @@ std::vector<std::pair<std::string, std::string>> obj_files() {
         {"an .obj of one 300-corner face", polygon + "\n"},
         {"an .obj without a final newline", triangle + "f 1 2 3"},
     };
-    {
-        std::ofstream mtl(d / "maps.mtl", std::ios::binary);
-        mtl << "newmtl m\nKd 1 0 0\nmap_Kd no-such-texture.png\n";
-    }
+    write_fixture(d / "maps.mtl", "newmtl m\nKd 1 0 0\nmap_Kd no-such-texture.png\n");
     std::vector<std::pair<std::string, std::string>> cases;
     for (std::size_t i = 0; i < files.size(); ++i) {
         const fs::path p = d / ("mesh" + std::to_string(i) + ".obj");
-        std::ofstream(p, std::ios::binary) << files[i].second;
+        write_fixture(p, files[i].second);
         cases.push_back({files[i].first, p.string()});
     }
     cases.push_back({"a missing .obj", "OUT/missing.obj"});

@@ -16,12 +16,13 @@ using pips::test::line_count;
 
 namespace {
 
-fs::path dir() {
-    return pips::test::scratch_dir("cli_obj");
+/// Each test case its own folder: CTest runs them in parallel.
+fs::path dir(const std::string& test_case) {
+    return pips::test::scratch_dir("cli_obj/" + test_case);
 }
 
-void write(const std::string& name, const std::string& text) {
-    std::ofstream(dir() / name, std::ios::binary) << text;
+void write(const fs::path& dir, const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
 }
 
 // A red square facing +z (the default view looks down -z at it), with a material file.
@@ -32,9 +33,10 @@ const char* kSquareMtl = "newmtl red\nKd 0.9 0.1 0.1\nKs 0 0 0\n";
 } // namespace
 
 TEST_CASE("pips info reads an OBJ mesh and its materials", "[cli][obj]") {
-    write("square.obj", kSquare);
-    write("square.mtl", kSquareMtl);
-    const auto r = pips::test::run_pips(dir(), "info square.obj");
+    const fs::path here = dir("info");
+    write(here, "square.obj", kSquare);
+    write(here, "square.mtl", kSquareMtl);
+    const auto r = pips::test::run_pips(here, "info square.obj");
     INFO(r.err);
     REQUIRE(r.code == 0);
     CHECK(r.err.empty());
@@ -46,15 +48,16 @@ TEST_CASE("pips info reads an OBJ mesh and its materials", "[cli][obj]") {
 }
 
 TEST_CASE("pips render frames an OBJ mesh and lights it with a headlight", "[cli][obj]") {
-    write("square.obj", kSquare);
-    write("square.mtl", kSquareMtl);
-    fs::remove(dir() / "square.exr");
+    const fs::path here = dir("render");
+    write(here, "square.obj", kSquare);
+    write(here, "square.mtl", kSquareMtl);
+    fs::remove(here / "square.exr");
     const auto r =
-        pips::test::run_pips(dir(), "render square.obj -W 32 -H 24 --spp-max 4 -q -o square.exr");
+        pips::test::run_pips(here, "render square.obj -W 32 -H 24 --spp-max 4 -q -o square.exr");
     INFO(r.err);
     REQUIRE(r.code == 0);
     CHECK(r.err.find("warning: no lights: a headlight at the camera") != std::string::npos);
-    const pips::Image image = pips::read_image((dir() / "square.exr").string());
+    const pips::Image image = pips::read_image((here / "square.exr").string());
     pips::test::require_finite(image);
     REQUIRE(image.width == 32);
     // The centre is the square, lit head on: red from Kd, over the default grey ambient term.
@@ -64,14 +67,15 @@ TEST_CASE("pips render frames an OBJ mesh and lights it with a headlight", "[cli
 }
 
 TEST_CASE("a malformed OBJ file is one line naming the file and line, exit 1", "[cli][obj]") {
-    write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n# a comment\nf 1 2 7\n");
+    const fs::path here = dir("errors");
+    write(here, "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n# a comment\nf 1 2 7\n");
     for (const char* command : {"info bad.obj", "render bad.obj -W 8 -H 6 -q -o bad.png"}) {
-        const auto r = pips::test::run_pips(dir(), command);
+        const auto r = pips::test::run_pips(here, command);
         INFO(command << ": " << r.err);
         CHECK(r.code == 1);
         CHECK(line_count(r.err) == 1);
         CHECK(r.err == "pips: bad.obj:5:1: a face names a vertex outside the 3 written before "
                        "it\n");
     }
-    CHECK_FALSE(fs::exists(dir() / "bad.png"));
+    CHECK_FALSE(fs::exists(here / "bad.png"));
 }

@@ -22,8 +22,13 @@ using pips::test::error_of;
 
 namespace {
 
-fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = test::scratch_dir("obj_file") / name;
+/// Each test case its own folder: CTest runs them in parallel.
+fs::path folder(const std::string& test_case) {
+    return test::scratch_dir("obj_file/" + test_case);
+}
+
+fs::path write(const std::string& test_case, const std::string& name, const std::string& text) {
+    const fs::path p = folder(test_case) / name;
     std::ofstream(p, std::ios::binary) << text;
     return p;
 }
@@ -73,8 +78,8 @@ map_bump -bm 2 bumps.png
 
 TEST_CASE("OBJ groups become meshes with fanned polygons, normals and texture coordinates",
           "[scene][obj]") {
-    write("quad.mtl", kQuadMtl);
-    const fs::path obj = write("quad.obj", kQuadObj);
+    write("groups", "quad.mtl", kQuadMtl);
+    const fs::path obj = write("groups", "quad.obj", kQuadObj);
     CHECK(scene::is_obj_path(obj));
     CHECK(scene::is_obj_path("X.OBJ"));
     CHECK_FALSE(scene::is_obj_path("x.iv"));
@@ -105,8 +110,8 @@ TEST_CASE("OBJ groups become meshes with fanned polygons, normals and texture co
 
 TEST_CASE("OBJ materials map Kd, Ks, Ns, d, Ni, illum, map_Kd and map_bump onto ours",
           "[scene][obj]") {
-    write("quad.mtl", kQuadMtl);
-    const scene::Description d = scene::load_scene(write("quad.obj", kQuadObj));
+    write("materials", "quad.mtl", kQuadMtl);
+    const scene::Description d = scene::load_scene(write("materials", "quad.obj", kQuadObj));
     REQUIRE(d.materials.size() == 2);
     const scene::Material& red = d.materials[d.meshes[0].triangle_materials[0]];
     CHECK(red.name == "red");
@@ -116,7 +121,7 @@ TEST_CASE("OBJ materials map Kd, Ks, Ns, d, Ni, illum, map_Kd and map_bump onto 
     CHECK(red.reflectivity.x == 0.0f); // illum 2: no mirror
     const scene::TextureMap& kd = red.map(scene::MapSlot::diffuse);
     CHECK(fs::path(kd.path).filename() == "red.png");
-    CHECK(fs::path(kd.path).parent_path() == test::scratch_dir("obj_file"));
+    CHECK(fs::path(kd.path).parent_path() == folder("materials"));
     CHECK(kd.mode == scene::MapMode::modulate);
     const scene::Material& shiny = d.materials[d.meshes[1].triangle_materials[0]];
     CHECK(shiny.shininess == 1.0f); // Ns 1000, clamped
@@ -130,8 +135,8 @@ TEST_CASE("OBJ materials map Kd, Ks, Ns, d, Ni, illum, map_Kd and map_bump onto 
 TEST_CASE("an OBJ without materials gets the default one, and a missing .mtl is a warning",
           "[scene][obj]") {
     std::vector<scene::Warning> warnings;
-    const fs::path obj =
-        write("nomtl.obj", "mtllib gone.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const fs::path obj = write("defaults", "nomtl.obj",
+                               "mtllib gone.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     const scene::Description d =
         scene::load_obj(obj, [&](const scene::Warning& w) { warnings.push_back(w); });
     REQUIRE(d.materials.size() == 1);
@@ -155,7 +160,7 @@ TEST_CASE("an OBJ mesh without camera or lights is framed from +z with a headlig
           "[scene][obj]") {
     // A quad at z = -10, 4 wide: the view is along -z at it, and a ray down the middle hits it.
     const scene::Description d = scene::load_obj(
-        write("far.obj", "v -2 -2 -10\nv 2 -2 -10\nv 2 2 -10\nv -2 2 -10\nf 1 2 3 4\n"));
+        write("framing", "far.obj", "v -2 -2 -10\nv 2 -2 -10\nv 2 2 -10\nv -2 2 -10\nf 1 2 3 4\n"));
     const World w = scene::compile_scene(d);
     CHECK(w.camera.position.z > -10.0f);
     CHECK(w.camera.forward.z == Approx(-1.0f));
@@ -169,7 +174,7 @@ TEST_CASE("an OBJ mesh without camera or lights is framed from +z with a headlig
 TEST_CASE("OBJ errors name the file and the line", "[scene][obj]") {
     const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     auto error = [](const std::string& name, const std::string& text) {
-        const fs::path p = write(name, text);
+        const fs::path p = write("errors", name, text);
         return error_of([&] { scene::load_scene(p); }).substr(p.string().size());
     };
     CHECK(error("e1.obj", tri + "f 1 2 4\n") ==
@@ -184,26 +189,26 @@ TEST_CASE("OBJ errors name the file and the line", "[scene][obj]") {
           ":2:1: vertex 2 is not finite");
     CHECK(error("e6.obj", tri) == ": no faces (an OBJ mesh needs 'f' lines)");
     CHECK(error("e7.obj", "") == ": no faces (an OBJ mesh needs 'f' lines)");
-    const fs::path missing = test::scratch_dir("obj_file") / "missing.obj";
+    const fs::path missing = folder("errors") / "missing.obj";
     std::string cannot_read = "cannot read '";
     cannot_read += missing.string();
     cannot_read += "': No such file or directory";
     CHECK(error_of([&] { scene::load_scene(missing); }) == cannot_read);
     CHECK(error_of([&] {
-              scene::load_scene(write("e8.obj", tri + "f 1 2 3\n"), "x.csg");
+              scene::load_scene(write("errors", "e8.obj", tri + "f 1 2 3\n"), "x.csg");
           }).find(": an OBJ mesh takes no .csg file (those are for .iv scenes)") !=
           std::string::npos);
     scene::ReadLimits limits;
     limits.max_triangles = 1;
     CHECK(error_of([&] {
-              scene::load_obj(write("e9.obj", tri + "f 1 2 3\nf 3 2 1\n"), {}, limits);
+              scene::load_obj(write("errors", "e9.obj", tri + "f 1 2 3\nf 3 2 1\n"), {}, limits);
           }).find("2 triangles, more than the 1 a scene may hold") != std::string::npos);
 }
 
 TEST_CASE("an OBJ face of 300 corners is fanned into 298 triangles", "[scene][obj]") {
     // tinyobjloader counts a face's corners in a byte: 300 would wrap to 44.
     const std::string text = test::obj_polygon(300, 0.02);
-    const scene::Description d = scene::load_obj(write("big.obj", text + "\n"));
+    const scene::Description d = scene::load_obj(write("polygon", "big.obj", text + "\n"));
     REQUIRE(d.meshes.size() == 1);
     CHECK(d.meshes[0].triangles.size() == 298);
     CHECK(d.meshes[0].triangles.back()[2] == 299);
@@ -211,9 +216,8 @@ TEST_CASE("an OBJ face of 300 corners is fanned into 298 triangles", "[scene][ob
 
 TEST_CASE("an OBJ mesh read from memory names the file given and finds its .mtl in the folder",
           "[scene][obj]") {
-    write("quad.mtl", kQuadMtl);
-    const scene::Description d =
-        scene::read_obj(kQuadObj, "memory.obj", test::scratch_dir("obj_file"));
+    write("memory", "quad.mtl", kQuadMtl);
+    const scene::Description d = scene::read_obj(kQuadObj, "memory.obj", folder("memory"));
     CHECK(d.source == "memory.obj");
     REQUIRE(d.materials.size() == 2);
     CHECK(d.materials[0].name == "red");
