@@ -37,28 +37,36 @@ Texture::Texture(const Image& image, TextureKind kind)
 Texture::Texture(int width, int height, std::vector<std::vector<float>> planes, TextureKind kind)
     : width_(width), height_(height), kind_(kind), planes_(std::move(planes)) {}
 
+namespace {
+
+/// One plane of w x h values halved to the next mip level's max(1, w / 2) x max(1, h / 2):
+/// each value the mean of the 2 x 2 below it, or of what an odd (or size 1) axis leaves.
+template <class T>
+std::vector<T> halve(const std::vector<T>& src, int w, int h) {
+    const int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+    std::vector<T> out(std::size_t(nw) * std::size_t(nh));
+    const auto at = [&](int x, int y) {
+        return src[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+    };
+    for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x) {
+            const int x0 = 2 * x, y0 = 2 * y;
+            const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+            out[std::size_t(y) * std::size_t(nw) + std::size_t(x)] =
+                T(0.25) * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
+        }
+    return out;
+}
+
+} // namespace
+
 void Texture::build_mips() {
     const Texture* below = this;
     while (below->width_ > 1 || below->height_ > 1) {
         const int w = std::max(1, below->width_ / 2), h = std::max(1, below->height_ / 2);
-        std::vector<std::vector<float>> planes(planes_.size(),
-                                               std::vector<float>(std::size_t(w) * std::size_t(h)));
-        for (std::size_t c = 0; c < planes_.size(); ++c) {
-            const std::vector<float>& src = below->planes_[c];
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x) {
-                    // The texels of the level below this one covers: 2 x 2, or what an odd (or
-                    // size 1) axis leaves.
-                    const int x0 = 2 * x, y0 = 2 * y;
-                    const int x1 = std::min(x0 + 1, below->width_ - 1);
-                    const int y1 = std::min(y0 + 1, below->height_ - 1);
-                    const auto at = [&](int xx, int yy) {
-                        return src[std::size_t(yy) * std::size_t(below->width_) + std::size_t(xx)];
-                    };
-                    planes[c][std::size_t(y) * std::size_t(w) + std::size_t(x)] =
-                        0.25f * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
-                }
-        }
+        std::vector<std::vector<float>> planes;
+        for (const std::vector<float>& src : below->planes_)
+            planes.push_back(halve(src, below->width_, below->height_));
         mips_.push_back(
             std::shared_ptr<const Texture>(new Texture(w, h, std::move(planes), kind_)));
         below = mips_.back().get();
@@ -67,8 +75,8 @@ void Texture::build_mips() {
 
 void Texture::build_slope_spread() {
     // Per cell of the level being built: the mean slope (s, t) and the mean of its products
-    // (ss, st, tt), each the mean of the 2 x 2 cells below as build_mips takes them; the spread
-    // is their covariance.
+    // (ss, st, tt), each halved as build_mips halves the heights; the spread is their
+    // covariance.
     enum { ms, mt, mss, mst, mtt, moments };
     int w = width_, h = height_;
     std::vector<std::vector<double>> m(moments,
@@ -85,22 +93,8 @@ void Texture::build_slope_spread() {
             m[mtt][i] = dt * dt;
         }
     while (w > 1 || h > 1) {
-        const int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
-        std::vector<std::vector<double>> up(moments,
-                                            std::vector<double>(std::size_t(nw) * std::size_t(nh)));
-        for (int c = 0; c < moments; ++c)
-            for (int y = 0; y < nh; ++y)
-                for (int x = 0; x < nw; ++x) {
-                    const int x0 = 2 * x, y0 = 2 * y;
-                    const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-                    const auto at = [&](int xx, int yy) {
-                        return m[std::size_t(c)]
-                                [std::size_t(yy) * std::size_t(w) + std::size_t(xx)];
-                    };
-                    up[std::size_t(c)][std::size_t(y) * std::size_t(nw) + std::size_t(x)] =
-                        0.25 * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
-                }
-        m = std::move(up), w = nw, h = nh;
+        for (std::vector<double>& plane : m) plane = halve(plane, w, h);
+        w = std::max(1, w / 2), h = std::max(1, h / 2);
         const std::size_t n = std::size_t(w) * std::size_t(h);
         std::vector<std::vector<float>> planes(3, std::vector<float>(n));
         for (std::size_t i = 0; i < n; ++i) {
