@@ -21,8 +21,8 @@ float slope_tilt(const Vec3& n, const Vec3& dpds, const Vec3& dpdt, float vss, f
     if (!(vss + vtt > 0.0f)) return 0.0f;
     // The bumped normal's tilt from n is (scale / |dP/ds x dP/dt|) (h_s n x dP/dt + h_t dP/ds x n)
     // to first order; its variance per tangent axis is half the trace of that covariance.
-    const Vec3 a = cross(n, dpdt), b = cross(dpds, n);
-    const float area2 = dot(cross(dpds, dpdt), cross(dpds, dpdt));
+    const Vec3 a = cross(n, dpdt), b = cross(dpds, n), normal = cross(dpds, dpdt);
+    const float area2 = dot(normal, normal);
     if (!(area2 > 0.0f) || !std::isfinite(area2)) return 0.0f;
     const float trace = vss * dot(a, a) + 2.0f * vst * dot(a, b) + vtt * dot(b, b);
     const float v = 0.5f * scale * scale * trace / area2;
@@ -124,6 +124,8 @@ struct Filtered {
 template <int K>
 void filter(const Texture& tex, TextureSlot ts, TextureWraps wrap, const MapBatch& batch,
             std::size_t base, std::uint32_t same, vfloat<K> s, vfloat<K> t, Filtered<K>& out) {
+    // Bump maps of TextureKind::bump also read the spread of their slopes.
+    const bool spread = ts == TextureSlot::bump && tex.slope_spread(1);
     // Each lane's probes: how many, where, their mip level and the next one's weight.
     ProbePlan plan[K];
     int probes = 1;
@@ -178,7 +180,6 @@ void filter(const Texture& tex, TextureSlot ts, TextureWraps wrap, const MapBatc
             // tt into x, y, z.
             alignas(64) float x0[K] = {}, y0[K] = {}, z0[K] = {};
             alignas(64) float x1[K] = {}, y1[K] = {}, z1[K] = {};
-            const bool spread = ts == TextureSlot::bump && tex.slope_spread(1);
             if (spread && lv >= 1) {
                 const TextureRgb<K> v =
                     sample_rgb<K>(*tex.slope_spread(lv), vs, vt, wrap, lane_mask<K>(at_level));
@@ -217,11 +218,7 @@ void filter(const Texture& tex, TextureSlot ts, TextureWraps wrap, const MapBatc
             out.r[l] *= share, out.g[l] *= share, out.b[l] *= share;
             out.ss[l] *= share, out.st[l] *= share, out.tt[l] *= share;
         }
-        if (ts != TextureSlot::bump) continue;
-        if (!tex.slope_spread(1)) {
-            out.ss[l] = out.st[l] = out.tt[l] = 0.0f;
-            continue;
-        }
+        if (!spread) continue; // ss, st, tt stay 0
         out.ss[l] = std::max(0.0f, out.ss[l] - out.r[l] * out.r[l]);
         out.st[l] = out.st[l] - out.r[l] * out.g[l];
         out.tt[l] = std::max(0.0f, out.tt[l] - out.g[l] * out.g[l]);
