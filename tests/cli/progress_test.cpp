@@ -1,6 +1,7 @@
 // cli/progress.h: the progress line says how far a render is and how fast it goes, in the
 // summary line's units.
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -32,14 +33,14 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
           "[cli][progress]") {
     const World world = scene::builtin_scene("test");
     RenderSettings s;
-    // Long enough (about 0.1 s) that a pause of a busy machine near the end moves the rate little.
-    s.sampling.width = 192, s.sampling.height = 144;
+    s.sampling.width = 96, s.sampling.height = 72;
     char* text = nullptr;
     std::size_t size = 0;
     std::FILE* out = open_memstream(&text, &size);
     REQUIRE(out);
     RenderReport report;
     std::string last;
+    std::uint64_t most_rays = 0; // the most rays any progress report counted
     {
         cli::ProgressLine line(true, out, std::chrono::milliseconds(0));
         std::uint64_t calls = 0, last_expected = 0, last_samples = 0;
@@ -49,6 +50,7 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
             const std::lock_guard lock(m);
             ++calls;
             if (p.samples >= last_samples) last_samples = p.samples, last_expected = p.expected;
+            most_rays = std::max(most_rays, p.rays);
         });
         last = line.last();
         CHECK(calls == report.batches);
@@ -67,6 +69,8 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
     const double shown = std::stod(m[1]);
     const std::uint64_t rays =
         report.camera_rays + report.shadow_rays + report.reflection_rays + report.refraction_rays;
+    // The rate's rays are the summary's, exactly: every batch counts its rays before it reports.
+    CHECK(most_rays == rays);
     const double summary = double(rays) / report.seconds * 1e-6;
     CHECK(shown == Approx(summary).epsilon(0.10));
 }
