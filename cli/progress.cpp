@@ -34,7 +34,10 @@ void ProgressLine::update(const SamplingProgress& p) {
     const bool done = p.samples >= p.expected && p.level + 1 == p.levels;
     if (shown_ && !done && now - last_ < interval_) return;
     last_ = now, shown_ = true, shown_samples_ = p.samples;
-    last_text_ = progress_text(p, std::chrono::duration<double>(now - start_).count());
+    // The renderer's clock when it stamps the report (the summary's), else the line's own.
+    const double elapsed =
+        p.seconds > 0.0 ? p.seconds : std::chrono::duration<double>(now - start_).count();
+    last_text_ = progress_text(p, elapsed);
     std::fprintf(out_, "\rpips render: %s\x1b[K", last_text_.c_str());
     std::fflush(out_);
 }

@@ -329,7 +329,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     estimate(-1, pixel_count, 0.0, 0.25);
     const auto report = [&](int level, std::uint64_t n) {
         const std::uint64_t done = shaded += n;
-        if (progress) progress({level, levels, done, expected.load(), 0});
+        if (progress) progress({level, levels, done, expected.load(), 0, 0.0});
     };
 
     // ---- down to pixels: every region splits ----

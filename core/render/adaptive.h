@@ -101,6 +101,9 @@ struct SamplingProgress {
     /// the last one decided did (before any is, a quarter). Exact at the last level.
     std::uint64_t expected = 0;
     std::uint64_t rays = 0; ///< rays traced so far (filled by the renderer; the sampler's 0)
+    /// Seconds since the render began, on the clock of RenderReport::seconds (filled by the
+    /// renderer; the sampler's 0).
+    double seconds = 0.0;
 };
 
 /// Called after each batch of samples, from the thread that shaded it (so possibly from several

@@ -127,10 +127,11 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
     };
     // The sampler reports samples; the rays so far are the camera rays (one per sample) and the
     // counters the batches shaded here have added (those of batches shaded elsewhere arrive
-    // after the last level).
+    // after the last level), over the time since `start`, the summary's clock.
     const SampleProgress with_rays = [&](const SamplingProgress& p) {
         SamplingProgress q = p;
         q.rays = p.samples + shadow + reflection + refraction;
+        q.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         progress(q);
     };
     AdaptiveResult result =

@@ -33,7 +33,9 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
           "[cli][progress]") {
     const World world = scene::builtin_scene("test");
     RenderSettings s;
-    s.sampling.width = 96, s.sampling.height = 72;
+    // Large enough (about 0.13 s on two cores) that a thread descheduled on a loaded machine
+    // between the last batch and the summary's clock costs a few per cent, not the 10 % allowed.
+    s.sampling.width = 320, s.sampling.height = 240;
     char* text = nullptr;
     std::size_t size = 0;
     std::FILE* out = open_memstream(&text, &size);
@@ -71,7 +73,10 @@ TEST_CASE("a render's last progress line reaches 100% at the summary's rays per 
         report.camera_rays + report.shadow_rays + report.reflection_rays + report.refraction_rays;
     // The rate's rays are the summary's, exactly: every batch counts its rays before it reports.
     CHECK(most_rays == rays);
+    // Same rays over the same clock, read before the summary's: never slower, and only by the
+    // work after the last batch faster.
     const double summary = double(rays) / report.seconds * 1e-6;
+    CHECK(shown >= summary - 0.005);
     CHECK(shown == Approx(summary).epsilon(0.10));
 }
 
