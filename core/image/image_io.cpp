@@ -478,13 +478,22 @@ void write_exr(const Image& image, const std::string& path) {
         path, [&](const std::string& temp) { write_file(temp, bytes.data(), bytes.size(), path); });
 }
 
-void write_png(const Image& image, const std::string& path) {
+void write_png(const Image& image, const std::string& path, Encoding encoding) {
     check_writable(image, path);
     // stb_image_write computes the filtered image size, (3 * width + 1) * height, in int.
     if ((3 * std::int64_t(image.width) + 1) * image.height > INT_MAX)
         throw Error("cannot write '" + path + "': " + std::to_string(image.width) + "x" +
                     std::to_string(image.height) + " is too large for PNG");
-    const std::vector<std::uint8_t> pixels = to_srgb8_bytes(image);
+    std::vector<std::uint8_t> pixels;
+    if (encoding == Encoding::linear) {
+        pixels.resize(image.rgb.size());
+        std::transform(image.rgb.begin(), image.rgb.end(), pixels.begin(), [](float v) {
+            if (!(v > 0.0f)) return std::uint8_t(0); // also catches NaN
+            return v >= 1.0f ? std::uint8_t(255) : std::uint8_t(v * 255.0f + 0.5f);
+        });
+    } else {
+        pixels = to_srgb8_bytes(image);
+    }
     Bytes bytes;
     const auto append = [](void* context, void* data, int size) {
         auto* out = static_cast<Bytes*>(context);

@@ -23,8 +23,10 @@ enum class Encoding {
 /// readers take for colour).
 void write_exr(const Image& image, const std::string& path);
 
-/// 8-bit RGB PNG, sRGB-encoded with to_srgb8 (clamped to [0,1]). Extra channels are not stored.
-void write_png(const Image& image, const std::string& path);
+/// 8-bit RGB PNG, sRGB-encoded with to_srgb8 (clamped to [0,1]), or with `Encoding::linear` the
+/// nearest code to value * 255 (for data such as height maps, which readers take as linear).
+/// Extra channels are not stored.
+void write_png(const Image& image, const std::string& path, Encoding encoding = Encoding::srgb);
 
 /// Binary PPM (P6, maxval 255), sRGB-encoded with to_srgb8. Extra channels are not stored.
 void write_ppm(const Image& image, const std::string& path);
