@@ -26,6 +26,7 @@
 #include "scene/card_textures.h"
 #include "scene/compile.h"
 #include "scene/iv_write.h"
+#include "scene/pov_write.h"
 #include "scene/seed_scenes.h"
 
 extern char** environ;
@@ -89,6 +90,8 @@ int run_program(const std::vector<std::string>& args) {
 struct ExportOptions {
     std::string scene, dir;
     bool quiet = false;
+    bool pov = false;
+    scene::PovOptions pov_options;
 };
 
 struct AnimateOptions {
@@ -127,10 +130,27 @@ Run add_export(CLI::App& app) {
         ->required()
         ->check(output_folder_validator());
     cmd->add_flag("-q,--quiet", o->quiet, "Print nothing on success");
+    cmd->add_flag("--pov", o->pov,
+                  "Write DIR/SCENE.pov for POV-Ray 3.7 and the PNG textures it reads "
+                  "(DIR/textures/), from the compiled scene (docs/pov-ray.md)");
+    cmd->add_option("--pov-area-size", o->pov_options.area_light_size,
+                    "--pov: points along each edge of an area light")
+        ->check(integer_in(2, 65))
+        ->capture_default_str();
+    cmd->add_option("--pov-area-adaptive", o->pov_options.area_light_adaptive,
+                    "--pov: POV-Ray's adaptive level of area lights (-1: the whole grid)")
+        ->check(integer_in(-1, 6))
+        ->capture_default_str();
     return [o] {
         scene::Description d = scene::seed_scene(o->scene, scene::texture_dir());
         const fs::path dir(o->dir);
         make_output_folder(o->dir);
+        if (o->pov) {
+            const WorldInput world = scene::compile_world_input(d);
+            const fs::path pov = scene::write_pov(world, dir, o->scene, o->pov_options);
+            if (!o->quiet) std::cout << pov.string() << "\n";
+            return 0;
+        }
         localise_textures(d, dir);
         const fs::path iv = dir / (o->scene + ".iv");
         scene::save_scene(d, iv);
