@@ -18,7 +18,7 @@ double seconds_since(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-static_assert(sizeof(Vec3) == 3 * sizeof(float), "colours travel as three floats each");
+static_assert(sizeof(Shaded) == 6 * sizeof(float), "samples travel as six floats each");
 
 /// How much a rank is given to do ahead: batches while it has fewer than one more than its
 /// threads, or, once its speed is known, while the work queued there would take it less than
@@ -62,7 +62,7 @@ BatchFarm::BatchFarm(Job& job, int threads)
         load_[std::size_t(r)].threads = std::max(s.threads, 1);
     }
     offload_.remote.offer = [this](const float* x, const float* y, std::size_t n, float cell,
-                                   Vec3* out, std::function<void(bool)> done) {
+                                   Shaded* out, std::function<void(bool)> done) {
         return offer(x, y, n, cell, out, std::move(done));
     };
     offload_.remote.drain = [this] { drain(); };
@@ -109,7 +109,7 @@ void BatchFarm::give_back_slot(int rank, std::size_t n, double busy_seconds) {
     }
 }
 
-bool BatchFarm::offer(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+bool BatchFarm::offer(const float* x, const float* y, std::size_t n, float cell, Shaded* out,
                       std::function<void(bool)> done) {
     const std::lock_guard lock(mutex_);
     if (failed_ || stopping_) return false; // drain reports the failure
@@ -264,8 +264,8 @@ struct Work {
 } // namespace
 
 BatchShader render_batches_with(const World& world, const RenderSettings& settings) {
-    return [&world, &settings](const float* x, const float* y, std::size_t n, float cell, Vec3* out,
-                               WaveCounters& counters) {
+    return [&world, &settings](const float* x, const float* y, std::size_t n, float cell,
+                               Shaded* out, WaveCounters& counters) {
         shade_batch(world, settings, x, y, n, cell, out, counters);
     };
 }
@@ -330,7 +330,7 @@ bool serve_batches(Job& job, const BatchShader& shade, int threads) {
     tbb::parallel_for(
         0, std::max(threads, 1),
         [&](int) {
-            std::vector<Vec3> colours;
+            std::vector<Shaded> colours;
             for (;;) {
                 Work w;
                 {

@@ -68,11 +68,11 @@ private:
         const float* y;
         std::size_t n;
         float cell;
-        Vec3* out;
+        Shaded* out;
         std::function<void(bool)> done;
         int to; ///< the rank shading it
     };
-    bool offer(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+    bool offer(const float* x, const float* y, std::size_t n, float cell, Shaded* out,
                std::function<void(bool)> done);
     void drain();
     /// The rank to send a batch of n samples to, 0 for none (shade it here); counted as queued.
@@ -111,7 +111,7 @@ private:
 /// How a rank shades a batch: shade_batch with its world and settings (render_batches_with), or
 /// anything else that fills out[0 .. n) and counts its secondary rays.
 using BatchShader = std::function<void(const float* x, const float* y, std::size_t n, float cell,
-                                       Vec3* out, WaveCounters& counters)>;
+                                       Shaded* out, WaveCounters& counters)>;
 
 /// shade_batch(world, settings, ...): what rank 0's render would do with the batch.
 BatchShader render_batches_with(const World& world, const RenderSettings& settings);

@@ -36,6 +36,7 @@ constexpr std::size_t kSlab = std::size_t(1) << 18;
 /// level's decision.
 struct Cell {
     Vec3 colour;
+    Vec3 plain; ///< Shaded::plain
     float x, y;
     bool region;
     bool split;
@@ -85,6 +86,10 @@ bool differs(const Vec3* colours, int n, float limit) {
     return false;
 }
 
+void store(Cell& c, const Shaded& s) {
+    c.colour = s.colour, c.plain = s.plain;
+}
+
 /// Where a sample below pixel size goes: its cell (or nowhere: the last depth keeps no cells)
 /// and how it changes its pixel's area-weighted sum (weight times the difference from the
 /// colour of the region it replaces).
@@ -100,11 +105,11 @@ struct Target {
 struct Batch {
     std::vector<float> x, y;
     std::vector<Cell*> cell;
-    std::vector<Vec3> colour;
+    std::vector<Shaded> colour;
 
     void add(Cell& c) { x.push_back(c.x), y.push_back(c.y), cell.push_back(&c); }
     void apply() {
-        for (std::size_t i = 0; i < cell.size(); ++i) cell[i]->colour = colour[i];
+        for (std::size_t i = 0; i < cell.size(); ++i) store(*cell[i], colour[i]);
     }
 };
 
@@ -143,7 +148,7 @@ struct Slab {
     std::vector<Target> target;
     std::vector<std::uint64_t> key;
     std::vector<std::uint32_t> order;
-    std::vector<Vec3> colour;
+    std::vector<Shaded> colour;
 
     void resize(std::size_t n) {
         x.resize(n), y.resize(n), target.resize(n), key.resize(n), order.resize(n);
@@ -154,10 +159,10 @@ struct Slab {
     void apply(std::size_t first, std::size_t last, double* sums, std::uint32_t* counts) const {
         for (std::size_t i = first; i < last; ++i) {
             const Target& t = target[i];
-            if (t.cell) t.cell->colour = colour[i];
+            if (t.cell) store(*t.cell, colour[i]);
             for (int k = 0; k < 3; ++k)
                 sums[3 * t.pixel + std::size_t(k)] +=
-                    t.weight * (double(colour[i][k]) - double(t.replaced[k]));
+                    t.weight * (double(colour[i].colour[k]) - double(t.replaced[k]));
             ++counts[t.pixel];
         }
     }
@@ -170,7 +175,7 @@ void shade_sorted(Slab& slab, std::size_t first, std::size_t last, const ShadeSa
                   const std::function<void(std::size_t)>& after) {
     struct Sorted {
         std::vector<float> x, y;
-        std::vector<Vec3> colour;
+        std::vector<Shaded> colour;
     };
     auto batch = std::make_unique<Sorted>();
     const std::size_t n = last - first;
@@ -407,13 +412,13 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         for (int k = 0; k < 3; ++k) sum[3 * p + std::size_t(k)] = grid[p].colour[k];
     result.samples_in_pixel.assign(pixels, 1);
 
-    // The colour at depth-d cell (gx, gy) of the whole image: the finest region covering it.
-    auto colour_at = [&](int d, int gx, int gy) -> const Vec3& {
+    // Depth-d cell (gx, gy) of the whole image: the finest region covering it.
+    auto cell_at = [&](int d, int gx, int gy) -> const Cell& {
         const std::size_t p = std::size_t(gy >> d) * std::size_t(W) + std::size_t(gx >> d);
         const int dp = depth[p];
         const int shift = d - dp, side = 1 << dp;
         const int sx = (gx & ((1 << d) - 1)) >> shift, sy = (gy & ((1 << d) - 1)) >> shift;
-        return arena[dp][offset[p] + std::size_t(sy * side + sx)].colour;
+        return arena[dp][offset[p] + std::size_t(sy * side + sx)];
     };
     auto preview_fine = [&](int level) {
         if (!on_level) return;
@@ -467,7 +472,8 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                                 for (int ox = -1; ox <= 1; ++ox) {
                                     const int x = gx + ox, y = gy + oy;
                                     if (x < 0 || y < 0 || x >= W * side || y >= H * side) continue;
-                                    around[n++] = colour_at(d, x, y);
+                                    const Cell& o = cell_at(d, x, y);
+                                    around[n++] = mitchell ? o.colour : o.plain;
                                 }
                             c.split = mitchell ? diverges(around, n, s.contrast)
                                                : differs(around, n, limit);

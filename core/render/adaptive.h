@@ -12,7 +12,8 @@
 //   - error (the default): more than tolerance * 4^depth in some colour channel, that is, the
 //     region's share of its pixel's area (4^-depth) times the difference exceeds the tolerance:
 //     how far one sample for the region could leave its pixel off, in the units of the image
-//     (linear RGB), which is what an image's RMSE counts;
+//     (linear RGB), which is what an image's RMSE counts. It compares the shader's plain
+//     colours (Shaded::plain), in which a texture's pattern counts for less;
 //   - mitchell (the seed's rule): Mitchell's contrast (max - min) / (max + min) above a
 //     threshold in some channel, whatever the region's size. Being relative, it refines faint
 //     differences in the dark as much as strong ones in the light, and a sub-pixel region as
@@ -63,6 +64,16 @@ struct AdaptiveSettings {
 /// not finite and above 0, a tile below 4.
 void check_adaptive_settings(const AdaptiveSettings& settings);
 
+/// What shading a sample gives the sampler: its colour, and what the error rule compares.
+struct Shaded {
+    Vec3 colour;
+    /// What the error rule compares (RefineRule::error): the colour with what texture maps
+    /// add to it toned down, so that neighbours that differ only by a texture's pattern, which
+    /// filtered lookups already average over each sample's region, differ less here. A shader
+    /// without textures: the colour.
+    Vec3 plain;
+};
+
 /// Shades n samples at image positions (x[i], y[i]) (pixels; (0, 0) the top-left corner) into
 /// out[i]. Called from several threads at once on disjoint batches, each ordered so that
 /// consecutive samples are neighbours on the image (4x4 blocks of cells down to pixel size,
@@ -71,7 +82,7 @@ void check_adaptive_settings(const AdaptiveSettings& settings);
 /// the regions the batch's samples are taken for (one per region; all of a batch share it): the
 /// shader may filter what a sample sees over that much of the image (texture level of detail).
 using ShadeSamples =
-    std::function<void(const float* x, const float* y, std::size_t n, float cell, Vec3* out)>;
+    std::function<void(const float* x, const float* y, std::size_t n, float cell, Shaded* out)>;
 
 /// Shading batches somewhere else, later (an MPI job's rank 0 hands them to other ranks:
 /// core/mpi/batch_farm.h). offer(x, y, n, cell, out, done) returns false to leave the batch to
@@ -81,7 +92,7 @@ using ShadeSamples =
 /// throws pips::Error when one failed. The sampler drains at the end of every level, so a level's
 /// decisions still read finished samples only, and the image is the same whoever shades.
 struct RemoteShade {
-    std::function<bool(const float* x, const float* y, std::size_t n, float cell, Vec3* out,
+    std::function<bool(const float* x, const float* y, std::size_t n, float cell, Shaded* out,
                        std::function<void(bool ok)> done)>
         offer;
     std::function<void()> drain;

@@ -61,7 +61,7 @@ void add_centre_aovs(const World& world, Image& image, bool want_depth, bool wan
 }
 
 void shade_batch(const World& world, const RenderSettings& settings, const float* x, const float* y,
-                 std::size_t n, float cell, Vec3* out, WaveCounters& counters) {
+                 std::size_t n, float cell, Shaded* out, WaveCounters& counters) {
     // A batch arrives in 4x4 blocks of cells, so each run of W camera rays is a coherent
     // packet; shadow and mirror rays follow as streams of packets too (shade_waves).
     // Texture filtering: a sample stands for its region, but for at most a pixel (a sample
@@ -88,7 +88,19 @@ void shade_batch(const World& world, const RenderSettings& settings, const float
         for (std::size_t i = 0; i < n; ++i)
             aim.push_back(camera_rays<1>(world.camera, w, h, centre(x[i], w), centre(y[i], h)).dir);
     }
-    shade_waves(world, camera, ws, out, counters, aim.empty() ? nullptr : aim.data());
+    // The error rule's view of each sample (Shaded::plain): its colour with the first
+    // surface's diffuse map pulled halfway to the map's mean. Only part of a colour scales with
+    // the diffuse map (not the specular, mirror or untextured ambient terms), so dividing the
+    // whole map out overcorrects: a grain that the lookup has already averaged over the sample's
+    // region would show again, inverted (docs/cli.md, "Sampling").
+    constexpr float kPlainShare = 0.5f;
+    thread_local std::vector<Vec3> colour, plain;
+    colour.resize(n), plain.resize(n);
+    shade_waves(world, camera, ws, colour.data(), counters, aim.empty() ? nullptr : aim.data(),
+                plain.data());
+    for (std::size_t i = 0; i < n; ++i)
+        out[i] = {colour[i],
+                  colour[i] * (Vec3{1, 1, 1} + (plain[i] - Vec3{1, 1, 1}) * kPlainShare)};
 }
 
 Image render(const World& world, const RenderSettings& settings, RenderReport* report,
@@ -113,7 +125,7 @@ Image render(const World& world, const RenderSettings& settings, RenderReport* r
     const auto start = std::chrono::steady_clock::now();
     std::atomic<std::uint64_t> shadow{0}, reflection{0}, refraction{0}, shading_ns{0}, batches{0};
     const ShadeSamples shade = [&](const float* x, const float* y, std::size_t n, float cell,
-                                   Vec3* out) {
+                                   Shaded* out) {
         const auto t0 = std::chrono::steady_clock::now();
         WaveCounters counters;
         shade_batch(world, settings, x, y, n, cell, out, counters);

@@ -82,7 +82,7 @@ void add_centre_aovs(const World& world, Image& image, bool depth, bool normal, 
 /// positions, then shade_waves), so that a batch shaded by another process has the same colours,
 /// bit for bit. Image size, depth, cutoff, shadow and texture settings come from `settings`.
 void shade_batch(const World& world, const RenderSettings& settings, const float* x, const float* y,
-                 std::size_t n, float cell, Vec3* out, WaveCounters& counters);
+                 std::size_t n, float cell, Shaded* out, WaveCounters& counters);
 
 /// Renders the world; on_level sees the image after each refinement level (progressive
 /// preview). The image is the same, bit for bit, for any thread count. Throws pips::Error for

@@ -406,7 +406,7 @@ void centre_lookup(const Ray& ray, const Hit& hit, const Vec3& aim, float reach,
 /// The material and shading normal of every hit of a wave: smooth normals one ray at a time,
 /// then the texture maps of all mapped hits together, W lanes per gather.
 void surfaces(const World& world, const Wave& wave, float spread, const HitStream& hits,
-              const Vec3* aim, Scratch& sc) {
+              const Vec3* aim, Vec3* plain, Scratch& sc) {
     const RayStream& rays = wave.rays;
     const std::size_t n = rays.size();
     sc.material.assign(n, nullptr);
@@ -449,10 +449,20 @@ void surfaces(const World& world, const Wave& wave, float spread, const HitStrea
         sc.material[sc.mapped_of[j]] = &sc.mapped.result[j];
         sc.normal[sc.mapped_of[j]] = sc.mapped.normal[j];
     }
+    if (!plain) return;
+    for (std::size_t j = 0; j < sc.mapped_of.size(); ++j) {
+        const Vec3& read = sc.mapped.result[j].diffuse;
+        const Vec3& mean = sc.mapped.plain_diffuse[j];
+        Vec3& f = plain[wave.owner[sc.mapped_of[j]]];
+        for (int k = 0; k < 3; ++k)
+            f[k] = mean[k] == read[k]
+                       ? 1.0f // no diffuse map, or one that reads its mean
+                       : std::clamp(mean[k] / std::max(read[k], 1e-3f), 0.125f, 8.0f);
+    }
 }
 
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
-                 Vec3* out, WaveCounters& counters, const Vec3* aim) {
+                 Vec3* out, WaveCounters& counters, const Vec3* aim, Vec3* plain) {
     const int max_depth = settings.max_depth;
     const bool transparent_scene =
         std::any_of(world.materials.begin(), world.materials.end(),
@@ -460,6 +470,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
     thread_local Scratch scratch;
     const std::size_t n = camera.size(), lights = world.lights.size();
     std::fill(out, out + n, Vec3{0, 0, 0});
+    if (plain) std::fill(plain, plain + n, Vec3{1, 1, 1});
     Wave& wave = scratch.current;
     wave.clear();
     for (std::size_t i = 0; i < n; ++i) wave.push(camera.ray(i), std::uint32_t(i), Vec3{1, 1, 1});
@@ -474,7 +485,8 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             settings.log->record(depth == 0 ? RayLog::Kind::camera : RayLog::Kind::secondary,
                                  wave.rays);
         world.geometry.intersect(wave.rays, hits);
-        surfaces(world, wave, settings.cone_spread, hits, depth == 0 ? aim : nullptr, scratch);
+        surfaces(world, wave, settings.cone_spread, hits, depth == 0 ? aim : nullptr,
+                 depth == 0 ? plain : nullptr, scratch);
         for (Wave& s : scratch.shadow) s.clear();
         Wave& next = scratch.next;
         next.clear();

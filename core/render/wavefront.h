@@ -70,7 +70,13 @@ struct WaveSettings {
 /// With `aim`, per camera ray the direction through the centre of the region of the image it
 /// stands for: the first hit's texture lookups are taken there, on the hit's tangent plane
 /// (filtered textures only: cone_spread above 0).
+///
+/// With `plain`, per camera ray the factor per channel that takes its first hit's diffuse
+/// colour to what it would be with the diffuse map at its mean (clamped to [1/8, 8]); 1 where
+/// the first hit has no diffuse map or there is none (what the sampler's error rule compares:
+/// Shaded::plain).
 void shade_waves(const World& world, const RayStream& camera, const WaveSettings& settings,
-                 Vec3* out, WaveCounters& counters, const Vec3* aim = nullptr);
+                 Vec3* out, WaveCounters& counters, const Vec3* aim = nullptr,
+                 Vec3* plain = nullptr);
 
 } // namespace pips

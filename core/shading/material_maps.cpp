@@ -43,7 +43,7 @@ void roughen(Material& m, float tilt) {
 
 void MapBatch::clear() {
     material.clear(), s.clear(), t.clear(), dpds.clear(), dpdt.clear(), normal.clear();
-    footprint.clear(), major.clear(), result.clear();
+    footprint.clear(), major.clear(), result.clear(), plain_diffuse.clear();
 }
 
 void MapBatch::push(std::uint32_t m, const SurfacePoint& sp, float width, const Vec3& long_axis) {
@@ -232,7 +232,11 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                 MapBatch& batch) {
     const std::size_t n = batch.size();
     batch.result.resize(n);
-    for (std::size_t i = 0; i < n; ++i) batch.result[i] = materials[batch.material[i]];
+    batch.plain_diffuse.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        batch.result[i] = materials[batch.material[i]];
+        batch.plain_diffuse[i] = batch.result[i].diffuse;
+    }
     const std::size_t padded = (n + K - 1) / K * K;
     batch.s.resize(padded, 0.0f), batch.t.resize(padded, 0.0f);
     for (int slot = 0; slot < kTextureSlots; ++slot) {
@@ -269,9 +273,13 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                     const MaterialMap& m = map_of(l);
                     Material& out = batch.result[i];
                     switch (ts) {
-                    case TextureSlot::diffuse:
+                    case TextureSlot::diffuse: {
+                        const Texture& tex = *lead.texture;
+                        batch.plain_diffuse[i] = mix(m.modulate, out.diffuse,
+                                                     Vec3{tex.mean(0), tex.mean(1), tex.mean(2)});
                         out.diffuse = mix(m.modulate, out.diffuse, Vec3{r[l], g[l], b[l]});
                         break;
+                    }
                     case TextureSlot::ambient:
                         out.ambient = mix(m.modulate, out.ambient, Vec3{r[l], g[l], b[l]});
                         break;
@@ -291,7 +299,11 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                                                       f.ss[l], f.st[l], f.tt[l], scale);
                         batch.normal[i] = bumped_normal(batch.normal[i], batch.dpds[i],
                                                         batch.dpdt[i], r[l], g[l], scale);
-                        if (tilt > 0.0f) roughen(out, tilt);
+                        if (tilt > 0.0f) {
+                            roughen(out, tilt);
+                            batch.plain_diffuse[i] =
+                                batch.plain_diffuse[i] * (1.0f / (1.0f + tilt));
+                        }
                         break;
                     }
                     }

@@ -79,6 +79,9 @@ struct MapBatch {
     std::vector<Vec3> normal;
     /// Out: the material with every mapped property replaced or modulated.
     std::vector<Material> result;
+    /// Out: the diffuse colour with the diffuse map's mean (Texture::mean) in place of its
+    /// lookup; the material's own where it has no diffuse map.
+    std::vector<Vec3> plain_diffuse;
 
     std::size_t size() const { return material.size(); }
     void clear();

@@ -76,6 +76,10 @@ public:
                                                              : nullptr;
     }
 
+    /// The mean of channel c over the texture: the last mip level's one texel (means of 2 x 2
+    /// texels all the way up, so an odd row or column left out at some level does not count).
+    float mean(int c) const { return level(levels() - 1).texel(c, 0, 0); }
+
 private:
     Texture(int width, int height, std::vector<std::vector<float>> planes, TextureKind kind);
     void build_mips();

@@ -157,7 +157,7 @@ TEST_CASE("a rank that fails to shade ends the still with its message on rank 0"
         int batches = 0;
         std::mutex m;
         const mpi::BatchShader shade = [&](const float* x, const float* y, std::size_t n,
-                                           float cell, Vec3* out, WaveCounters& counters) {
+                                           float cell, Shaded* out, WaveCounters& counters) {
             {
                 const std::lock_guard lock(m);
                 if (++batches == 3 && breaks) throw Error("out of paint");

@@ -24,8 +24,11 @@ namespace {
 /// A shader from a function of the position.
 template <class F>
 ShadeSamples shader(F f) {
-    return [f](const float* x, const float* y, std::size_t n, float, Vec3* out) {
-        for (std::size_t i = 0; i < n; ++i) out[i] = f(x[i], y[i]);
+    return [f](const float* x, const float* y, std::size_t n, float, Shaded* out) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec3 c = f(x[i], y[i]);
+            out[i] = {c, c};
+        }
     };
 }
 
@@ -140,14 +143,15 @@ TEST_CASE("samples lie in the image, one per region, with the first kept", "[ren
     const int w = 21, h = 11;
     std::mutex m;
     std::vector<std::pair<float, float>> seen;
-    const AdaptiveResult r = render_adaptive(
-        settings(w, h, 4, 4), [&](const float* x, const float* y, std::size_t n, float, Vec3* out) {
-            const std::lock_guard lock(m);
-            for (std::size_t i = 0; i < n; ++i) {
-                seen.emplace_back(x[i], y[i]);
-                out[i] = Vec3{x[i], y[i], 0};
-            }
-        });
+    const AdaptiveResult r =
+        render_adaptive(settings(w, h, 4, 4),
+                        [&](const float* x, const float* y, std::size_t n, float, Shaded* out) {
+                            const std::lock_guard lock(m);
+                            for (std::size_t i = 0; i < n; ++i) {
+                                seen.emplace_back(x[i], y[i]);
+                                out[i].colour = out[i].plain = Vec3{x[i], y[i], 0};
+                            }
+                        });
     pips::test::require_finite(r.image);
     CHECK(seen.size() == std::size_t(w * h * 4));
     std::vector<int> per_cell(std::size_t(w * h * 4), 0);
@@ -305,14 +309,14 @@ TEST_CASE("batches shaded elsewhere, late and from other threads, give the same 
     struct Taken {
         const float *x, *y;
         std::size_t n;
-        Vec3* out;
+        Shaded* out;
         std::function<void(bool)> done;
     };
     std::mutex m;
     std::vector<Taken> taken;
     std::size_t offered = 0;
     RemoteShade remote;
-    remote.offer = [&](const float* x, const float* y, std::size_t n, float, Vec3* out,
+    remote.offer = [&](const float* x, const float* y, std::size_t n, float, Shaded* out,
                        std::function<void(bool)> done) {
         const std::lock_guard lock(m);
         if (offered++ % 2 == 0) return false;
@@ -327,7 +331,10 @@ TEST_CASE("batches shaded elsewhere, late and from other threads, give the same 
         }
         std::thread worker([&] {
             for (auto it = now.rbegin(); it != now.rend(); ++it) {
-                for (std::size_t i = 0; i < it->n; ++i) it->out[i] = colour(it->x[i], it->y[i]);
+                for (std::size_t i = 0; i < it->n; ++i) {
+                    const Vec3 c = colour(it->x[i], it->y[i]);
+                    it->out[i] = {c, c};
+                }
                 it->done(true);
             }
         });
@@ -338,4 +345,32 @@ TEST_CASE("batches shaded elsewhere, late and from other threads, give the same 
     CHECK(split.image.rgb == local.image.rgb);
     CHECK(split.samples_in_pixel == local.samples_in_pixel);
     CHECK(split.samples == local.samples);
+}
+
+TEST_CASE("the error rule compares the shader's plain colours, Mitchell's rule the colours",
+          "[render][adaptive]") {
+    // Stripes one pixel wide in the colour, none in the plain colour: the error rule leaves every
+    // pixel at one sample, Mitchell's contrast splits them all to the most.
+    const auto stripes = [](bool plain_too) {
+        return [plain_too](const float* x, const float* y, std::size_t n, float, Shaded* out) {
+            (void)y;
+            for (std::size_t i = 0; i < n; ++i) {
+                const Vec3 c = int(x[i]) % 2 ? Vec3{0.9f, 0.9f, 0.9f} : Vec3{0.1f, 0.1f, 0.1f};
+                out[i] = {c, plain_too ? c : Vec3{0.5f, 0.5f, 0.5f}};
+            }
+        };
+    };
+    AdaptiveSettings s = settings(16, 8, 1, 16);
+    const AdaptiveResult flat = render_adaptive(s, stripes(false));
+    const AdaptiveResult seen = render_adaptive(s, stripes(true));
+    s.refine = RefineRule::mitchell;
+    const AdaptiveResult mitchell = render_adaptive(s, stripes(false));
+    for (std::size_t p = 0; p < flat.samples_in_pixel.size(); ++p) {
+        CHECK(flat.samples_in_pixel[p] == 1);
+        CHECK(seen.samples_in_pixel[p] > 1);
+        CHECK(mitchell.samples_in_pixel[p] > 1);
+    }
+    // The image is made of the colours either way.
+    CHECK(flat.image.pixel(3, 2)[0] == Approx(0.9f));
+    CHECK(flat.image.pixel(4, 2)[0] == Approx(0.1f));
 }

@@ -32,7 +32,7 @@ RenderSettings small(int w, int h) {
 /// A square of [0, 1]^2 in z = 0 filling a 16 x 16 image exactly (seen head on, so each pixel
 /// covers 4 x 4 texels of its 64 x 64 ambient map), lit by the ambient light alone: every pixel's
 /// mean over its area is the value of its block of texels, block[y * 16 + x] for pixel (x, y).
-World blocks_world(std::vector<float>& block) {
+World blocks_world(std::vector<float>& block, TextureSlot slot = TextureSlot::ambient) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     block.resize(16 * 16);
@@ -47,8 +47,13 @@ World blocks_world(std::vector<float>& block) {
     m.diffuse = {0, 0, 0};
     w.materials = {m};
     w.material_maps.resize(1);
-    w.material_maps[0][TextureSlot::ambient] = {
+    w.material_maps[0][slot] = {
         std::make_shared<const Texture>(img, TextureKind::colour), false, {}};
+    if (slot == TextureSlot::diffuse) {
+        m.ambient = {0, 0, 0};
+        w.materials = {m};
+        w.lights.push_back({{0.5f, 0.5f, 10.0f}, {1, 1, 1}}); // a point light by the camera
+    }
     const Vec3 z{0, 0, 0};
     const auto add = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         w.geometry.triangles.push_back({a, b, c});
@@ -89,6 +94,47 @@ TEST_CASE("one sample reads a textured pixel's mean wherever in the pixel it fal
         INFO("seed " << seed);
         CHECK(worst < 0.03);
     }
+}
+
+TEST_CASE("the error rule's colour tones a diffuse map's pattern down by half",
+          "[render][textured]") {
+    // A purely diffuse square whose diffuse map is a grid of random grey blocks, lit from the
+    // camera: a sample's colour is its block's grey times the light there, and the error rule's
+    // colour (Shaded::plain) goes halfway from it to the map's mean times the same light.
+    std::vector<float> block;
+    const World world = blocks_world(block, TextureSlot::diffuse);
+    RenderSettings s = small(16, 16);
+    std::vector<float> x, y;
+    for (int j = 0; j < 16; ++j)
+        for (int i = 0; i < 16; ++i) x.push_back(float(i) + 0.5f), y.push_back(float(j) + 0.5f);
+    std::vector<Shaded> out(x.size());
+    WaveCounters counters;
+    shade_batch(world, s, x.data(), y.data(), x.size(), 1.0f, out.data(), counters);
+    double mean = 0.0;
+    for (const float b : block) mean += b;
+    mean /= double(block.size());
+    // The map's mean is the last mip level's texel: 64 x 64 texels halve evenly, so it is the
+    // mean of the blocks up to float rounding.
+    double worst = 0.0, lo = 1e9, hi = -1e9;
+    int checked = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        // Under 1/16 of the mean the factor to the mean is clamped to 8.
+        const double grey = block[i], c = out[i].colour.x;
+        if (grey < 0.1) continue;
+        ++checked;
+        const double light = c / grey; // what the block reflects per unit of diffuse colour
+        worst = std::max(worst, std::fabs(out[i].plain.x - 0.5 * (c + mean * light)));
+        lo = std::min(lo, c), hi = std::max(hi, c);
+    }
+    INFO("colours " << lo << " .. " << hi);
+    CHECK(checked > 200);
+    CHECK(hi - lo > 0.3); // the pattern is there to tone down
+    CHECK(worst < 2e-3);
+    // Without a map the error rule sees the colour itself.
+    const World plain_world = blocks_world(block, TextureSlot::ambient);
+    shade_batch(plain_world, s, x.data(), y.data(), x.size(), 1.0f, out.data(), counters);
+    for (const Shaded& o : out)
+        CHECK((o.plain.x == o.colour.x && o.plain.y == o.colour.y && o.plain.z == o.colour.z));
 }
 
 TEST_CASE("the test scene matches its golden image", "[render]") {
