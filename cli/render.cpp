@@ -49,7 +49,7 @@ struct RenderOptions {
     int spp_min = 1;
     int spp_max = 64;
     std::string refine = "error";
-    float tolerance = 0.02f;
+    float tolerance = 0.04f;
     std::vector<float> contrast = {0.4f, 0.3f, 0.6f};
     std::uint64_t seed = 0;
     int depth = 8;

@@ -54,7 +54,7 @@ struct AdaptiveSettings {
     int spp_max = 64; ///< samples no pixel exceeds: a power of 4 from spp_min up to 1024
     RefineRule refine = RefineRule::error;
     Vec3 contrast{0.4f, 0.3f, 0.6f}; ///< mitchell: split thresholds per channel, each in (0, 1]
-    float tolerance = 0.02f;         ///< error: split threshold, finite and above 0
+    float tolerance = 0.04f;         ///< error: split threshold, finite and above 0
     std::uint64_t seed = 0;
     int tile = 16; ///< cells per side of a parallel task (the image does not depend on it)
 };
