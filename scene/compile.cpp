@@ -103,6 +103,7 @@ WorldInput compile_world_input(const Description& d, const WarningSink& warn,
                 continue;
             }
             mm.modulate = map.mode == MapMode::modulate;
+            mm.opacity = map.mode == MapMode::opacity && MapSlot(slot) == MapSlot::transparency;
             mm.wrap = {wrap_of(map.wrap_s), wrap_of(map.wrap_t)};
             any_map = true;
         }

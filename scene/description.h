@@ -51,8 +51,10 @@ enum class MapSlot : std::uint8_t {
 };
 inline constexpr int kMapSlots = 6;
 
-/// Decal: the texel replaces the material value. Modulate: texel times material value.
-enum class MapMode : std::uint8_t { decal, modulate };
+/// Decal: the texel replaces the material value. Modulate: texel times material value. Opacity
+/// (transparency maps only, elsewhere read as decal; an OBJ map_d): the texel is an opacity that
+/// scales the material's, so transparency becomes 1 - (1 - transparency) * texel.
+enum class MapMode : std::uint8_t { decal, modulate, opacity };
 /// Texture2 wrapS / wrapT.
 enum class Wrap : std::uint8_t { repeat, clamp };
 

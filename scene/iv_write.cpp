@@ -106,6 +106,9 @@ Needs needs_of(const Material& m, const std::string& who) {
                               "modulates shininess maps)");
         if (slot == MapSlot::bump && map.mode != MapMode::decal)
             throw Error(who + ": a modulated bump map cannot be written (bump maps have no mode)");
+        if (map.mode == MapMode::opacity)
+            throw Error(who + ": an opacity map (an OBJ map_d) cannot be written (the format's "
+                              "transparency maps decal or modulate transparency)");
         if (map.mode == MapMode::modulate && slot != MapSlot::shininess)
             n.modulate |= std::uint8_t(1u << s);
         n.maps_of[std::size_t(s)] = map;

@@ -280,7 +280,8 @@ void apply_maps(const std::vector<Material>& materials, const std::vector<Materi
                         out.specular = mix(m.modulate, out.specular, Vec3{r[l], g[l], b[l]});
                         break;
                     case TextureSlot::transparency:
-                        out.transparency = mix(m.modulate, out.transparency, r[l]);
+                        out.transparency = m.opacity ? 1.0f - (1.0f - out.transparency) * r[l]
+                                                     : mix(m.modulate, out.transparency, r[l]);
                         break;
                     case TextureSlot::shininess:
                         out.shininess *= r[l];

@@ -24,6 +24,9 @@ struct MaterialMap {
     std::shared_ptr<const Texture> texture; ///< null: no map in this slot
     bool modulate = false; ///< texel times the material's value; else the texel replaces it
     TextureWraps wrap;
+    /// Transparency maps only, before modulate: the texel is an opacity scaling the material's,
+    /// transparency' = 1 - (1 - transparency) * texel (an OBJ map_d).
+    bool opacity = false;
 };
 
 /// A material's maps. Shininess is always modulated; the bump map's height h in [0, 1] displaces

@@ -63,6 +63,26 @@ TEST_CASE("decal replaces, modulate multiplies, shininess always modulates", "[s
     CHECK(batch.normal[0].z == 1.0f); // no bump map: the normal stays
 }
 
+TEST_CASE("an opacity map scales the material's opacity: transparency 1 - (1 - t) * texel",
+          "[shading][maps]") {
+    // An OBJ map_d: d 0.6 (transparency 0.4) times a texel of 2/16 is an opacity of 0.075.
+    std::vector<Material> materials(1);
+    materials[0].transparency = 0.4f;
+    std::vector<MaterialMaps> maps(1);
+    maps[0][TextureSlot::transparency] = {ramp_texture(4, 4, TextureKind::scalar), false, {}, true};
+    for (int lanes : {1, W}) {
+        MapBatch batch;
+        batch.push(0, at(2.5f / 4, 1.5f / 4)); // texel (2, 1): red 2/16
+        batch.push(0, at(0.5f / 4, 1.5f / 4)); // texel (0, 1): red 0, clear
+        if (lanes == 1)
+            apply_maps<1>(materials, maps, batch);
+        else
+            apply_maps<W>(materials, maps, batch);
+        CHECK(batch.result[0].transparency == Approx(1.0f - 0.6f * 2.0f / 16));
+        CHECK(batch.result[1].transparency == 1.0f);
+    }
+}
+
 TEST_CASE("a bump ramp tilts the normal by atan(scale * slope)", "[shading][maps]") {
     // h = s: dh/ds = 1. Tangents (1, 0, k) and (0, 1, 0): normal (-k, 0, 1) / |..|.
     const Vec3 n = bumped_normal({0, 0, 1}, {1, 0, 0}, {0, 1, 0}, 1.0f, 0.0f, 0.5f);
@@ -106,6 +126,7 @@ TEST_CASE("apply_maps on packets agrees with the one-lane oracle", "[shading][ma
     maps[2][TextureSlot::diffuse] = {a, false, {TextureWrap::clamp, TextureWrap::clamp}};
     maps[2][TextureSlot::ambient] = {b, true, {}};
     maps[3][TextureSlot::transparency] = {h, false, {}};
+    maps[1][TextureSlot::transparency] = {h, false, {}, true}; // an opacity map
     maps[3][TextureSlot::bump] = {bump, false, {TextureWrap::clamp, TextureWrap::clamp}};
     maps[2][TextureSlot::bump] = {bump, false, {}};
     for (int i = 0; i < 4; ++i) {
