@@ -21,10 +21,64 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Where the file's statements are, by line: tinyobjloader keeps no line numbers, so errors
-/// about a face or a vertex find theirs here. Lines end as tinyobjloader ends them (\n, \r\n or
-/// \r), and a NUL ends a line's text as it does there.
-struct ObjLines {
+/// Calls f(number, line) for each line of text as tinyobjloader splits them: at \n, \r\n or \r,
+/// numbered from 1.
+template <class F>
+void for_each_line(std::string_view text, F&& f) {
+    int number = 0;
+    std::size_t at = 0;
+    while (at < text.size()) {
+        std::size_t end = text.find_first_of("\r\n", at);
+        if (end == std::string_view::npos) end = text.size();
+        const std::string_view line = text.substr(at, end - at);
+        at =
+            end < text.size() && text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n'
+                ? end + 2
+                : end + 1;
+        f(++number, line);
+    }
+}
+
+/// A line's statement as tinyobjloader reads it: the text up to a NUL (it reads C strings),
+/// without the blanks before it.
+std::string_view statement(std::string_view line) {
+    line = line.substr(0, line.find('\0'));
+    const std::size_t first = line.find_first_not_of(" \t");
+    return first == std::string_view::npos ? std::string_view() : line.substr(first);
+}
+
+bool is_blank(char c) {
+    return c == ' ' || c == '\t';
+}
+
+/// Whether the statement starts with the keyword and a blank.
+bool starts(std::string_view s, std::string_view keyword) {
+    return s.size() > keyword.size() && s.substr(0, keyword.size()) == keyword &&
+           is_blank(s[keyword.size()]);
+}
+
+/// What an index of a face corner refers to.
+enum class IndexKind : std::uint8_t { vertex, texcoord, normal };
+
+const char* name_of(IndexKind k) {
+    static const char* names[] = {"vertex", "texture coordinate", "normal"};
+    return names[int(k)];
+}
+
+/// "3 vertices", "1 normal", "no texture coordinates".
+std::string counted(std::size_t n, IndexKind k) {
+    static const char* plural[] = {"vertices", "texture coordinates", "normals"};
+    return (n ? std::to_string(n) : std::string("no")) + " " +
+           (n == 1 ? name_of(k) : plural[int(k)]);
+}
+
+/// The faces of an OBJ file, and where its statements are: tinyobjloader keeps no line numbers,
+/// and it reads face indices with atoi, which wraps those beyond the int range
+/// (99999999999999999999 reads as -1, the last vertex). So the faces are read here first, corner by
+/// corner as tinyobjloader reads them, and every index is checked: a number other than 0, in the
+/// int range, and naming a vertex (normal, texture coordinate) the file has.
+class ObjScan {
+public:
     struct Face {
         int line = 0;
         int corners = 0;
@@ -34,50 +88,148 @@ struct ObjLines {
     std::vector<int> normals;   ///< of each 'vn'
     std::vector<int> texcoords; ///< of each 'vt'
     int degenerate_faces = 0;   ///< 'f' lines of fewer than 3 corners (tinyobjloader drops them)
+
+    ObjScan(std::string_view text, const std::string& file) : file_(file) {
+        for_each_line(text, [&](int number, std::string_view line) {
+            const std::string_view s = statement(line);
+            if (s.empty()) return;
+            if (starts(s, "f")) {
+                const int corners = face(number, line, s);
+                if (corners >= 3)
+                    faces.push_back({number, corners});
+                else
+                    ++degenerate_faces;
+            } else if (starts(s, "v")) {
+                vertices.push_back(number);
+            } else if (starts(s, "vn")) {
+                normals.push_back(number);
+            } else if (starts(s, "vt")) {
+                texcoords.push_back(number);
+            }
+        });
+        // Positive indices count the whole file's vertices, written before the face or after it.
+        for (const Index& f : forward_)
+            if (std::uint64_t(f.value) > count(f.kind)) {
+                const std::size_t n = count(f.kind);
+                fail(f, "the file has " + counted(n, f.kind) +
+                            (n ? " (1.." + std::to_string(n) + ")" : ""));
+            }
+    }
+
+private:
+    /// An index of a face corner: where it is, what it names, its value (saturated past the int
+    /// range) and its text.
+    struct Index {
+        int line = 0, column = 0;
+        IndexKind kind = IndexKind::vertex;
+        std::int64_t value = 0;
+        std::string corner, number;
+    };
+
+    std::size_t count(IndexKind k) const {
+        return k == IndexKind::vertex   ? vertices.size()
+               : k == IndexKind::normal ? normals.size()
+                                        : texcoords.size();
+    }
+
+    [[noreturn]] void fail(const Index& f, const std::string& why) const {
+        fail_at(file_, {f.line, f.column},
+                "face corner " + in_quotes(f.corner) + ": " + name_of(f.kind) + " index " +
+                    f.number + " is out of range: " + why);
+    }
+
+    /// The corners of a face statement s (within line, numbered `number`), read as
+    /// tinyobjloader's parseTriple reads them: each index with atoi (blanks, a sign, digits),
+    /// the next one after the next '/', ' ', '\t' or '\r'.
+    int face(int number, std::string_view line, std::string_view s) {
+        const std::size_t base = std::size_t(s.data() - line.data());
+        std::size_t i = s.find_first_not_of(" \t", 1);
+        int corners = 0;
+        const auto skip = [&](std::size_t from) {
+            const std::size_t e = s.find_first_of("/ \t\r", from);
+            return e == std::string_view::npos ? s.size() : e;
+        };
+        while (i != std::string_view::npos && i < s.size()) {
+            const std::size_t start = i;
+            const std::size_t word_end = std::min(s.find_first_of(" \t", start), s.size());
+            const auto index = [&](IndexKind kind) {
+                check(number, int(base + start) + 1, s.substr(start, word_end - start), s, i, kind);
+                i = skip(i);
+            };
+            index(IndexKind::vertex);
+            if (i < s.size() && s[i] == '/') {
+                ++i;
+                if (i < s.size() && s[i] == '/') {
+                    ++i;
+                    index(IndexKind::normal);
+                } else {
+                    index(IndexKind::texcoord);
+                    if (i < s.size() && s[i] == '/') {
+                        ++i;
+                        index(IndexKind::normal);
+                    }
+                }
+            }
+            ++corners;
+            i = s.find_first_not_of(" \t\r", i);
+        }
+        return corners;
+    }
+
+    /// One index at s[i], read as atoi reads it, and checked.
+    void check(int line, int column, std::string_view corner, std::string_view s, std::size_t i,
+               IndexKind kind) {
+        while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
+        const std::size_t sign = i;
+        const bool negative = i < s.size() && s[i] == '-';
+        if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+        constexpr std::int64_t kBeyond = std::int64_t(1) << 40; // past any int, saturated there
+        std::int64_t value = 0;
+        for (; i < s.size() && s[i] >= '0' && s[i] <= '9'; ++i)
+            value = std::min(kBeyond, value * 10 + (s[i] - '0'));
+        if (value == 0)
+            fail_at(file_, {line, column},
+                    "face corner " + in_quotes(corner) + ": its " + name_of(kind) +
+                        " index is 0 or not a number (OBJ counts from 1, and back from -1)");
+        const std::size_t before = count(kind);
+        if (std::uint64_t(value) <= before) return; // the usual case: nothing more to check
+        Index f{line,
+                column,
+                kind,
+                negative ? -value : value,
+                std::string(corner),
+                std::string(s.substr(sign, i - sign))};
+        if (f.number.size() > 24) f.number = f.number.substr(0, 21) + "...";
+        if (!negative) {
+            forward_.push_back(std::move(f));
+            return;
+        }
+        fail(f, counted(before, kind) + (before == 1 ? " is" : " are") +
+                    " written before this face" +
+                    (before ? " (-1..-" + std::to_string(before) + ")" : ""));
+    }
+
+    const std::string& file_;
+    std::vector<Index> forward_; ///< positive indices beyond the count before their face
 };
 
-ObjLines scan_lines(std::string_view text) {
-    ObjLines lines;
-    int number = 0;
-    std::size_t at = 0;
-    while (at < text.size()) {
-        std::size_t end = text.find_first_of("\r\n", at);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(at, end - at);
-        at =
-            end < text.size() && text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n'
-                ? end + 2
-                : end + 1;
-        ++number;
-        line = line.substr(0, line.find('\0'));
-        const std::size_t first = line.find_first_not_of(" \t");
-        if (first == std::string_view::npos) continue;
-        line.remove_prefix(first);
-        const auto space = [&](std::size_t i) {
-            return i < line.size() && (line[i] == ' ' || line[i] == '\t');
-        };
-        if (line[0] == 'f' && space(1)) {
-            int corners = 0;
-            for (std::size_t i = 1; i < line.size();) {
-                const std::size_t word = line.find_first_not_of(" \t\r", i);
-                if (word == std::string_view::npos) break;
-                ++corners;
-                i = line.find_first_of(" \t\r", word);
-                if (i == std::string_view::npos) break;
-            }
-            if (corners >= 3)
-                lines.faces.push_back({number, corners});
-            else
-                ++lines.degenerate_faces;
-        } else if (line[0] == 'v' && space(1)) {
-            lines.vertices.push_back(number);
-        } else if (line[0] == 'v' && line.size() > 1 && line[1] == 'n' && space(2)) {
-            lines.normals.push_back(number);
-        } else if (line[0] == 'v' && line.size() > 1 && line[1] == 't' && space(2)) {
-            lines.texcoords.push_back(number);
-        }
-    }
-    return lines;
+/// For each material an .mtl file defines, in the order tinyobjloader's LoadMtl stores them,
+/// whether a Ka line sets its ambient colour (tinyobjloader leaves an unset one at 0 0 0).
+/// LoadMtl stores a material at each newmtl after the first and at the end of the file.
+std::vector<bool> ambient_written(std::string_view mtl) {
+    std::vector<bool> blocks = {false};
+    for_each_line(mtl, [&](int, std::string_view line) {
+        // LoadMtl drops blanks at the end of the whole line before it reads it as a C string.
+        const std::size_t last = line.find_last_not_of(" \t");
+        const std::string_view s =
+            statement(line.substr(0, last == std::string_view::npos ? 0 : last + 1));
+        if (starts(s, "newmtl"))
+            blocks.push_back(false);
+        else if (starts(s, "Ka"))
+            blocks.back() = true;
+    });
+    if (blocks.size() > 1) blocks.erase(blocks.begin());
+    return blocks;
 }
 
 /// Reads each .mtl file an mtllib line names, from the OBJ file's folder, through our own file
@@ -104,12 +256,20 @@ public:
             return false;
         }
         std::istringstream in(bytes);
+        const std::size_t before = materials->size();
         tinyobj::LoadMtl(names, materials, &in, warn, err);
+        // Should our reading of the file ever disagree with LoadMtl's, every Ka counts as set.
+        std::vector<bool> ka = ambient_written(bytes);
+        const std::size_t added = materials->size() - before;
+        if (ka.size() != added) ka.assign(added, true);
+        ambient.resize(before, true);
+        ambient.insert(ambient.end(), ka.begin(), ka.end());
         ++files_read;
         return true;
     }
 
     int files_read = 0;
+    std::vector<bool> ambient; ///< per material read: whether its Ka was set
 
 private:
     fs::path folder_;
@@ -126,6 +286,10 @@ private:
         line = std::atoi(what.c_str() + l + 5);
     if (what.find("`f' line") != std::string::npos)
         what = "a face corner is 0 or not a number (OBJ counts vertices from 1)";
+    else if (what.find("`l' line") != std::string::npos ||
+             what.find("`p' line") != std::string::npos)
+        what = "a line ('l') or point ('p') names a vertex 0 or not a number (OBJ counts vertices "
+               "from 1)";
     else if (what.empty())
         what = "not a readable OBJ file";
     if (line > 0) fail_at(file, {line, 1}, what);
@@ -154,16 +318,19 @@ TextureMap texture(const std::string& name, const tinyobj::texture_option_t& opt
     return map;
 }
 
-/// An .mtl material as ours: Kd, Ks, Ke, Ns (0..1000, ours 0..1 of 128), d (opacity), Ni, the
-/// mirror weight Ks for the illumination models with reflection (3 to 7), map_Kd and map_Ks
-/// modulating their colours, map_bump with its -bm.
-Material material(const tinyobj::material_t& m, const fs::path& folder, const std::string& file) {
+/// An .mtl material as ours: Ka (times kObjAmbientLight, where it is set), Kd, Ks, Ke, Ns
+/// (0..1000, ours 0..1 of 128), d (opacity), Ni, the mirror weight Ks for the illumination models
+/// with reflection (3 to 7), map_Ka, map_Kd and map_Ks modulating their colours, map_d as an
+/// opacity map, map_bump with its -bm.
+Material material(const tinyobj::material_t& m, bool ambient_set, const fs::path& folder,
+                  const std::string& file) {
     Material out;
     out.name = m.name;
+    if (ambient_set) out.ambient = colour(m.ambient) * kObjAmbientLight;
     out.diffuse = colour(m.diffuse);
     out.specular = colour(m.specular);
     out.emissive = colour(m.emission);
-    for (const Vec3& c : {out.diffuse, out.specular, out.emissive})
+    for (const Vec3& c : {out.ambient, out.diffuse, out.specular, out.emissive})
         if (!finite(c) || c.x < 0 || c.y < 0 || c.z < 0)
             throw Error(file + ": material '" + m.name +
                         "' has a colour that is negative or not finite");
@@ -173,8 +340,12 @@ Material material(const tinyobj::material_t& m, const fs::path& folder, const st
     out.transparency = std::clamp(1.0f - m.dissolve, 0.0f, 1.0f);
     if (m.ior > 0.0f) out.index_of_refraction = m.ior;
     if (m.illum >= 3 && m.illum <= 7) out.reflectivity = out.specular;
+    out.maps[std::size_t(MapSlot::ambient)] =
+        texture(m.ambient_texname, m.ambient_texopt, folder, MapMode::modulate);
     out.maps[std::size_t(MapSlot::diffuse)] =
         texture(m.diffuse_texname, m.diffuse_texopt, folder, MapMode::modulate);
+    out.maps[std::size_t(MapSlot::transparency)] =
+        texture(m.alpha_texname, m.alpha_texopt, folder, MapMode::opacity);
     out.maps[std::size_t(MapSlot::specular)] =
         texture(m.specular_texname, m.specular_texopt, folder, MapMode::modulate);
     out.maps[std::size_t(MapSlot::bump)] =
@@ -296,10 +467,10 @@ Description load_obj(const fs::path& path, const WarningSink& warn, const ReadLi
 
 Description read_obj(std::string_view text, const std::string& file, const fs::path& folder,
                      const WarningSink& warn, const ReadLimits& limits) {
-    const ObjLines lines = scan_lines(text);
+    const ObjScan lines(text, file);
     // Bounded before tinyobjloader stores anything: each face of n corners is n - 2 triangles.
     std::size_t triangles = 0;
-    for (const ObjLines::Face& f : lines.faces) triangles += std::size_t(f.corners - 2);
+    for (const ObjScan::Face& f : lines.faces) triangles += std::size_t(f.corners - 2);
     if (triangles > limits.max_triangles)
         throw Error(file + ": " + std::to_string(triangles) + " triangles, more than the " +
                     std::to_string(limits.max_triangles) + " a scene may hold");
@@ -336,14 +507,16 @@ Description read_obj(std::string_view text, const std::string& file, const fs::p
 
     Description d;
     d.source = file;
-    for (const tinyobj::material_t& m : materials) d.materials.push_back(material(m, folder, file));
+    for (std::size_t i = 0; i < materials.size(); ++i)
+        d.materials.push_back(
+            material(materials[i], i >= mtl.ambient.size() || mtl.ambient[i], folder, file));
     const std::uint32_t default_material = std::uint32_t(d.materials.size());
     bool uses_default = false;
 
     // The faces in file order, shape by shape: the scan's counts are the corners of each (the
     // loader's own per-face counts are bytes, which a face of 256 corners would wrap).
     std::size_t face = 0, total_corners = 0;
-    for (const ObjLines::Face& f : lines.faces) total_corners += std::size_t(f.corners);
+    for (const ObjScan::Face& f : lines.faces) total_corners += std::size_t(f.corners);
     std::size_t loaded_corners = 0;
     for (const tinyobj::shape_t& s : shapes) loaded_corners += s.mesh.indices.size();
     if (loaded_corners != total_corners)
@@ -355,7 +528,7 @@ Description read_obj(std::string_view text, const std::string& file, const fs::p
         MeshBuilder mesh(attrib, file);
         std::size_t corner = 0, shape_face = 0;
         while (corner < s.mesh.indices.size()) {
-            const ObjLines::Face& f = lines.faces[face++];
+            const ObjScan::Face& f = lines.faces[face++];
             const int id =
                 shape_face < s.mesh.material_ids.size() ? s.mesh.material_ids[shape_face] : -1;
             ++shape_face;

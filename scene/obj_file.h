@@ -11,6 +11,13 @@
 
 namespace pips::scene {
 
+/// The ambient light an .mtl file's Ka is taken to be authored for: a material's ambient colour
+/// is kObjAmbientLight * Ka, where pips's ambient light is 1 (the seed's materials are authored
+/// for it; their ambientColor defaults to 0.2). 0.2 is the default ambient light of OpenGL's
+/// light model and of Inventor's SoEnvironment, which OBJ viewers shade Ka with, and it makes the
+/// Ka 1 1 1 that exporters often write Inventor's default ambient colour.
+inline constexpr float kObjAmbientLight = 0.2f;
+
 /// Whether the file is read as OBJ: its extension is .obj, in any case.
 bool is_obj_path(const std::filesystem::path& path);
 
@@ -19,9 +26,10 @@ bool is_obj_path(const std::filesystem::path& path);
 /// the front), normals and texture coordinates where every corner of a mesh has them, and
 /// no camera or lights (compile_scene then frames the mesh from +z with a headlight). Faces
 /// without a material get Inventor's default one. Throws pips::Error naming the file (and line,
-/// where there is one) for an unreadable file, a malformed face, an index outside the file's
-/// vertices, a non-finite vertex, no faces at all, or more triangles than limits allow; a
-/// missing .mtl file or an unknown material name is a warning.
+/// where there is one) for an unreadable file, a malformed face, an index that is 0, beyond the
+/// int range or outside the file's vertices (normals, texture coordinates; a relative index
+/// before the first), a non-finite vertex, no faces at all, or more triangles than limits allow;
+/// a missing .mtl file or an unknown material name is a warning.
 Description load_obj(const std::filesystem::path& path, const WarningSink& warn = {},
                      const ReadLimits& limits = {});
 

@@ -74,8 +74,9 @@ TEST_CASE("a malformed OBJ file is one line naming the file and line, exit 1", "
         INFO(command << ": " << r.err);
         CHECK(r.code == 1);
         CHECK(line_count(r.err) == 1);
-        CHECK(r.err == "pips: bad.obj:5:1: a face names a vertex outside the 3 written before "
-                       "it\n");
+        CHECK(r.err == "pips: bad.obj:5:7: face corner '7': vertex index 7 is out of range: the "
+                       "file has 3 vertices (1..3)\n");
     }
     CHECK_FALSE(fs::exists(here / "bad.png"));
 }
+

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/image/image_io.h"
 #include "scene/compile.h"
 #include "scene/load.h"
 #include "scene/obj_file.h"
@@ -28,9 +29,7 @@ fs::path folder(const std::string& test_case) {
 }
 
 fs::path write(const std::string& test_case, const std::string& name, const std::string& text) {
-    const fs::path p = folder(test_case) / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
+    return test::write_file(folder(test_case), name, text);
 }
 
 // A unit quad in z = 0 (one 4-corner face, fanned into two triangles) and a triangle above it,
@@ -178,13 +177,15 @@ TEST_CASE("OBJ errors name the file and the line", "[scene][obj]") {
         return error_of([&] { scene::load_scene(p); }).substr(p.string().size());
     };
     CHECK(error("e1.obj", tri + "f 1 2 4\n") ==
-          ":4:1: a face names a vertex outside the 3 written before it");
+          ":4:7: face corner '4': vertex index 4 is out of range: the file has 3 vertices (1..3)");
     CHECK(error("e2.obj", tri + "\n\nf 1 2 -4\n") ==
-          ":6:1: a face names a vertex outside the 3 written before it");
+          ":6:7: face corner '-4': vertex index -4 is out of range: 3 vertices are written before "
+          "this face (-1..-3)");
     CHECK(error("e3.obj", tri + "f 0 1 2\n") ==
-          ":4:1: a face corner is 0 or not a number (OBJ counts vertices from 1)");
+          ":4:3: face corner '0': its vertex index is 0 or not a number (OBJ counts from 1, and "
+          "back from -1)");
     CHECK(error("e4.obj", tri + "vn 0 0 1\nf 1//1 2//2 3//1\n") ==
-          ":5:1: a face names a normal outside the 1 written before it");
+          ":5:8: face corner '2//2': normal index 2 is out of range: the file has 1 normal (1..1)");
     CHECK(error("e5.obj", "v 0 0 0\nv 1e999 0 0\nv 0 1 0\nf 1 2 3\n") ==
           ":2:1: vertex 2 is not finite");
     CHECK(error("e6.obj", tri) == ": no faces (an OBJ mesh needs 'f' lines)");
@@ -222,5 +223,123 @@ TEST_CASE("an OBJ mesh read from memory names the file given and finds its .mtl 
     REQUIRE(d.materials.size() == 2);
     CHECK(d.materials[0].name == "red");
     CHECK(error_of([] { scene::read_obj("v 0 0 0\nf 1 1 2\n", "memory.obj", "nowhere"); }) ==
-          "memory.obj:2:1: a face names a vertex outside the 1 written before it");
+          "memory.obj:2:7: face corner '2': vertex index 2 is out of range: the file has 1 vertex "
+          "(1..1)");
+}
+
+TEST_CASE("OBJ face indices beyond the int range, before the first vertex or 0 are errors at "
+          "their corner",
+          "[scene][obj]") {
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    auto error = [](const std::string& text) {
+        return error_of([&] { scene::read_obj(text, "i.obj", "nowhere"); });
+    };
+    // tinyobjloader's atoi reads 99999999999999999999 as -1 (the last vertex) and 4294967298 as
+    // 2: both would be a face of other vertices than the file says.
+    CHECK(error(tri + "f 1 2 99999999999999999999\n") ==
+          "i.obj:4:7: face corner '99999999999999999999': vertex index 99999999999999999999 is "
+          "out of range: the file has 3 vertices (1..3)");
+    CHECK(error(tri + "f 1 2 4294967298\n") ==
+          "i.obj:4:7: face corner '4294967298': vertex index 4294967298 is out of range: the file "
+          "has 3 vertices (1..3)");
+    CHECK(error(tri + "f  1\t2 -99999999999999999999\n") ==
+          "i.obj:4:8: face corner '-99999999999999999999': vertex index -99999999999999999999 is "
+          "out of range: 3 vertices are written before this face (-1..-3)");
+    CHECK(error(tri + "f 1 2 " + std::string(60, '9') + "\n") ==
+          "i.obj:4:7: face corner '" + std::string(40, '9') + "...': vertex index " +
+              std::string(21, '9') + "... is out of range: the file has 3 vertices (1..3)");
+    CHECK(error(tri + "vt 0 0\nf 1/1 2/-2 3/1\n") ==
+          "i.obj:5:7: face corner '2/-2': texture coordinate index -2 is out of range: 1 texture "
+          "coordinate is written before this face (-1..-1)");
+    // One normal back past the first would land on tinyobjloader's -1, "no normal".
+    CHECK(error(tri + "vn 0 0 1\nf 1//-2 2//1 3//1\n") ==
+          "i.obj:5:3: face corner '1//-2': normal index -2 is out of range: 1 normal is written "
+          "before this face (-1..-1)");
+    CHECK(error(tri + "f 1/1/1 2 3\n") ==
+          "i.obj:4:3: face corner '1/1/1': texture coordinate index 1 is out of range: the file "
+          "has no texture coordinates");
+    CHECK(error(tri + "vn 0 0 1\nf 1//0 2//1 3//1\n") ==
+          "i.obj:5:3: face corner '1//0': its normal index is 0 or not a number (OBJ counts from "
+          "1, and back from -1)");
+    CHECK(error(tri + "f 1 a 3\n") == "i.obj:4:5: face corner 'a': its vertex index is 0 or not "
+                                      "a number (OBJ counts from 1, and back from -1)");
+    CHECK(error("f -1 -2 -3\n" + tri) ==
+          "i.obj:1:3: face corner '-1': vertex index -1 is out of range: no vertices are written "
+          "before this face");
+    CHECK(error("f 1 2 3\n") == "i.obj:1:3: face corner '1': vertex index 1 is out of range: "
+                                "the file has no vertices");
+    CHECK(error("f 1 2 5\n" + tri) == "i.obj:1:7: face corner '5': vertex index 5 is out of "
+                                      "range: the file has 3 vertices (1..3)");
+}
+
+TEST_CASE("OBJ faces: relative indices, vertices written after the face, polygons fanned",
+          "[scene][obj]") {
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    // Relative: -1 is the last vertex written before the face.
+    const scene::Description r = scene::read_obj(tri + "v 5 5 5\nf -4 -3 -2\n", "r.obj", "nowhere");
+    REQUIRE(r.meshes.size() == 1);
+    CHECK(r.meshes[0].positions.size() == 3);
+    CHECK(r.meshes[0].positions[r.meshes[0].triangles[0][1]].x == 1.0f);
+    // Positive indices count the whole file.
+    const scene::Description f = scene::read_obj("f 1 2 3\n" + tri, "f.obj", "nowhere");
+    REQUIRE(f.meshes.size() == 1);
+    CHECK(f.meshes[0].positions[f.meshes[0].triangles[0][2]].y == 1.0f);
+    // A pentagon is three triangles from its first corner: (1 2 3) (1 3 4) (1 4 5).
+    const scene::Description p =
+        scene::read_obj(tri + "v 1 1 0\nv 0.5 1.5 0\nf 1 2 4 5 3\n", "p.obj", "nowhere");
+    const scene::Mesh& m = p.meshes[0];
+    REQUIRE(m.triangles.size() == 3);
+    for (const auto& t : m.triangles) CHECK(m.positions[t[0]].x == 0.0f);
+    CHECK(m.positions[m.triangles[2][2]].y == 1.0f); // corner 5 is vertex 3, (0, 1, 0)
+    CHECK(m.positions[m.triangles[1][2]].y == 1.5f);
+}
+
+TEST_CASE("OBJ materials: Ka scaled by the ambient light it is authored for, map_Ka, map_d as "
+          "opacity",
+          "[scene][obj]") {
+    write("ambient", "a.mtl",
+          "newmtl lit\nKa 1 0.5 0\nKd 0.5 0.5 0.5\nd 0.8\nmap_Ka amb.exr\n"
+          "map_d -clamp on alpha.exr\nnewmtl plain\nKd 1 1 1\n"
+          "newmtl dark  \nKa 0 0 0\n");
+    Image alpha(2, 2);
+    for (float& v : alpha.rgb) v = 0.5f;
+    write_image(alpha, (folder("ambient") / "alpha.exr").string());
+    write_image(alpha, (folder("ambient") / "amb.exr").string());
+    const scene::Description d = scene::load_obj(
+        write("ambient", "a.obj",
+              "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl lit\nf 1 2 3\nusemtl plain\n"
+              "f 1 3 2\nusemtl dark\nf 2 1 3\n"));
+    REQUIRE(d.materials.size() == 3);
+    const scene::Material& lit = d.materials[0];
+    CHECK(lit.ambient.x == Approx(scene::kObjAmbientLight));
+    CHECK(lit.ambient.y == Approx(0.5f * scene::kObjAmbientLight));
+    CHECK(lit.ambient.z == 0.0f);
+    CHECK(lit.transparency == Approx(0.2f));
+    const scene::TextureMap& ka = lit.map(scene::MapSlot::ambient);
+    CHECK(fs::path(ka.path).filename() == "amb.exr");
+    CHECK(ka.mode == scene::MapMode::modulate);
+    const scene::TextureMap& map_d = lit.map(scene::MapSlot::transparency);
+    CHECK(fs::path(map_d.path).filename() == "alpha.exr");
+    CHECK(map_d.mode == scene::MapMode::opacity);
+    CHECK(map_d.wrap_s == scene::Wrap::clamp);
+    CHECK(d.materials[1].ambient.x == 0.2f); // no Ka: Inventor's default stays
+    CHECK(d.materials[2].name == "dark");    // the blanks after it are not part of it
+    CHECK(d.materials[2].ambient.x == 0.0f); // Ka 0 0 0 is black
+    // Compiled: the opacity map reaches the renderer's material maps.
+    const World w = scene::compile_scene(d);
+    REQUIRE(w.material_maps.size() == 3);
+    const MaterialMap& m = w.material_maps[0][TextureSlot::transparency];
+    CHECK(m.texture);
+    CHECK(m.opacity);
+    CHECK_FALSE(m.modulate);
+    CHECK(w.material_maps[0][TextureSlot::ambient].modulate);
+    CHECK(error_of([&] {
+              scene::load_obj(write("ambient", "neg.obj",
+                                    "mtllib neg.mtl\nusemtl n\nv 0 0 0\n"
+                                    "v 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+          }) == "<no error>"); // neg.mtl is missing: a warning, not an error
+    write("ambient", "neg.mtl", "newmtl n\nKa -1 0 0\n");
+    CHECK(error_of([&] {
+              scene::load_obj(folder("ambient") / "neg.obj");
+          }).find("material 'n' has a colour that is negative or not finite") != std::string::npos);
 }

@@ -24,6 +24,15 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
     return d;
 }
 
+/// Writes `text` to dir / name, making the folders it needs, and returns its path.
+inline std::filesystem::path write_file(const std::filesystem::path& dir, const std::string& name,
+                                        const std::string& text) {
+    const std::filesystem::path p = dir / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
 /// Runs a shell command in `dir`, capturing stdout, stderr and the exit code. The capture files
 /// are per process: CTest runs test cases in parallel.
 inline PipsResult run_command(const std::filesystem::path& dir, const std::string& command) {
