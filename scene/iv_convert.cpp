@@ -8,8 +8,12 @@
 #include <map>
 #include <set>
 
+#include "core/error.h"
 #include "scene/face_set.h"
 #include "scene/iv_parser.h"
+#include "scene/load.h"
+#include "scene/obj_file.h"
+#include "scene/obj_instance.h"
 
 namespace pips::scene {
 
@@ -217,6 +221,9 @@ private:
         case NodeKind::cube:
             add_shape(n, s);
             break;
+        case NodeKind::file:
+            add_file(n, s);
+            break;
         case NodeKind::point_light:
         case NodeKind::directional_light:
         case NodeKind::spot_light:
@@ -327,7 +334,8 @@ private:
         return &v[i * std::size_t(width)];
     }
 
-    std::string resolve_texture(const std::string& filename) const {
+    /// A file name of the scene (a texture, an OBJ mesh) as a path: relative to the scene's folder.
+    std::string resolve_path(const std::string& filename) const {
         const std::filesystem::path p(filename);
         if (p.is_absolute() || scene_dir_.empty()) return p.lexically_normal().string();
         return (scene_dir_ / p).lexically_normal().string();
@@ -375,7 +383,7 @@ private:
                     continue;
                 }
                 TextureMap& map = m.maps[std::size_t(slot)];
-                map.path = resolve_texture(tex->field("filename").text);
+                map.path = resolve_path(tex->field("filename").text);
                 map.wrap_s = Wrap(tex->get_int("wrapS"));
                 map.wrap_t = Wrap(tex->get_int("wrapT"));
                 // The seed's rule: decal unless the ...mode flag asks to modulate; shininess
@@ -427,12 +435,17 @@ private:
         return &n;
     }
 
-    void add_shape(const IvNode& n, const State& s) {
-        const IvNode* named = named_for(n, s);
+    /// An area light is a face set: the flag on any other shape is an error.
+    void check_no_area_light(const IvNode& n, const IvNode* named) const {
         if (named && named->flags.area_light)
             fail(n.pos, "flag 'arealight' of " + in_quotes(named->def_name) + " on a " +
                             std::string(n.type_name()) +
                             ": an area light is a FaceSet or IndexedFaceSet of one 4-vertex face");
+    }
+
+    void add_shape(const IvNode& n, const State& s) {
+        const IvNode* named = named_for(n, s);
+        check_no_area_light(n, named);
         check_matrix(n, s.matrix);
         Shape sh;
         sh.pos = n.pos;
@@ -538,6 +551,110 @@ private:
         mesh.csg_operand = named && named->flags.use_csg;
         triangles_ += mesh.triangles.size();
         out_.meshes.push_back(std::move(mesh));
+    }
+
+    /// An OBJ file read for File nodes, once per path: its contents, and the scene material of
+    /// each of its materials (kNoMaterial for the default one, which each File replaces with the
+    /// Material in effect).
+    struct ObjFile {
+        ObjContents contents;
+        std::vector<std::uint32_t> materials;
+    };
+
+    /// The OBJ file a File node names, read on first use. Errors about the name are the .iv
+    /// file's, at the name; errors inside the OBJ file are its own, and say which File read it.
+    const ObjFile& obj_file(const IvNode& n) {
+        const std::string& name = n.field("name").text;
+        const SourcePos at_name = pos_of(n, "name");
+        if (name.empty())
+            fail(n.pos, "File needs a name: the Wavefront OBJ file to read, as in File { name "
+                        "\"mesh.obj\" } (relative to the scene's folder)");
+        if (!is_obj_path(name))
+            fail(at_name, "File name " + in_quotes(name) +
+                              " is not a Wavefront OBJ file: File reads .obj meshes only");
+        const std::string path = resolve_path(name);
+        if (const auto it = obj_files_.find(path); it != obj_files_.end()) return it->second;
+        std::string text;
+        try {
+            // Regular files only: a FIFO would never end.
+            std::error_code ec;
+            const auto status = std::filesystem::status(path, ec);
+            if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+                !std::filesystem::is_directory(status))
+                throw Error("cannot read '" + path + "': not a regular file");
+            text = read_file_bytes(path);
+        } catch (const Error& e) {
+            fail(at_name, "File name " + in_quotes(name) + ": " + e.what());
+        }
+        ObjFile obj;
+        try {
+            obj.contents = read_obj_contents(
+                text, path, std::filesystem::path(path).parent_path(),
+                [&](const Warning& w) {
+                    ++out_.stats.warnings;
+                    if (warn_) warn_(w);
+                },
+                limits_);
+        } catch (const Error& e) {
+            throw Error(std::string(e.what()) + " (in the OBJ file the File at " + file_.file +
+                        ":" + at(n.pos) + " reads)");
+        }
+        const std::vector<Material>& materials = obj.contents.scene.materials;
+        for (std::size_t i = 0; i < materials.size(); ++i) {
+            if (obj.contents.default_material == i) {
+                obj.materials.push_back(kNoMaterial);
+                continue;
+            }
+            obj.materials.push_back(std::uint32_t(out_.materials.size()));
+            out_.materials.push_back(materials[i]);
+        }
+        return obj_files_.emplace(path, std::move(obj)).first->second;
+    }
+
+    /// File { name "mesh.obj" }: the OBJ's meshes under the transform and texture transform in
+    /// effect, with the .mtl materials of its faces, and the Material in effect (with the name
+    /// flags of the shape's name) for faces without one.
+    void add_file(const IvNode& n, const State& s) {
+        const IvNode* named = named_for(n, s);
+        check_no_area_light(n, named);
+        check_matrix(n, s.matrix);
+        const ObjFile& obj = obj_file(n);
+        const Description& mesh = obj.contents.scene;
+        const std::size_t count = mesh.triangle_count();
+        if (count > limits_.max_triangles - triangles_)
+            fail(n.pos, "with the " + std::to_string(count) + " triangles of " + mesh.source +
+                            " the scene passes its limit of " +
+                            std::to_string(limits_.max_triangles) +
+                            " triangles (is a big mesh USEd many times?)");
+        std::vector<std::uint32_t> materials = obj.materials;
+        const std::optional<std::uint32_t> fallback = obj.contents.default_material;
+        if (fallback) materials[*fallback] = material_for(s, named, 0);
+        const std::size_t first = out_.meshes.size();
+        place_obj(mesh, {file_.file, n.pos, s.matrix, s.texture_matrix, materials}, out_.meshes);
+        bool inherits = false, inherits_unmapped = false; // faces take the Material in effect
+        for (std::size_t i = first; i < out_.meshes.size(); ++i) {
+            Mesh& m = out_.meshes[i];
+            m.name = named ? named->def_name : "";
+            m.pos = n.pos;
+            m.csg_operand = named && named->flags.use_csg;
+            for (std::uint32_t id : m.triangle_materials)
+                if (fallback && id == materials[*fallback])
+                    inherits = true, inherits_unmapped |= m.texcoords.empty();
+        }
+        const NameFlags* f = named ? &named->flags : nullptr;
+        if (f && (f->maps || f->ior || f->reflectivity || f->bump_scale) &&
+            file_flags_warned_.insert(&n).second) {
+            if (!inherits)
+                warn(n.pos, "the material flags of " + in_quotes(named->def_name) +
+                                " have no effect here: every face of " + mesh.source +
+                                " has a material of its .mtl file, which is taken as written");
+            else if (f->maps && inherits_unmapped)
+                warn(n.pos, "the map flags of " + in_quotes(named->def_name) +
+                                " need texture coordinates, and a group of " + mesh.source +
+                                " without an .mtl material has no 'vt': its maps read one texel");
+        }
+        triangles_ += count;
+        out_.stats.degenerate_faces += mesh.stats.degenerate_faces;
     }
 
     void add_area_light(const IvNode& n, const State& s, const IvNode* named) {
@@ -701,6 +818,8 @@ private:
     std::set<std::pair<const IvNode*, int>> missing_texture_warned_;
     std::set<const IvNode*> non_convex_warned_;
     std::set<const IvNode*> hidden_flags_warned_;
+    std::set<const IvNode*> file_flags_warned_;
+    std::map<std::string, ObjFile> obj_files_; ///< by resolved path
     std::size_t visits_ = 0;
     std::size_t triangles_ = 0;
 };

@@ -81,6 +81,8 @@ constexpr FieldSpec kCylinder[] = {{"parts", F::sf_bitmask, "ALL", kCylinderPart
                                    {"height", F::sf_float, "2"}};
 constexpr FieldSpec kCube[] = {
     {"width", F::sf_float, "2"}, {"height", F::sf_float, "2"}, {"depth", F::sf_float, "2"}};
+// SoFile's name defaults to "<Undefined file>"; here to no name, which is an error when read.
+constexpr FieldSpec kFile[] = {{"name", F::sf_string, "\"\""}};
 constexpr FieldSpec kPointLight[] = {{"on", F::sf_bool, "TRUE"},
                                      {"intensity", F::sf_float, "1"},
                                      {"color", F::sf_color, "1 1 1"},
@@ -134,6 +136,7 @@ constexpr NodeSpec kNodes[] = {
     {"Sphere", K::sphere, R::shape, kSphere},
     {"Cylinder", K::cylinder, R::shape, kCylinder},
     {"Cube", K::cube, R::shape, kCube},
+    {"File", K::file, R::shape, kFile},
     {"PointLight", K::point_light, R::light, kPointLight},
     {"DirectionalLight", K::directional_light, R::light, kDirectionalLight},
     {"SpotLight", K::spot_light, R::light, kSpotLight},

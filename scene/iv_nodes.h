@@ -41,6 +41,7 @@ enum class NodeKind : std::uint8_t {
     sphere,
     cylinder,
     cube,
+    file,
     point_light,
     directional_light,
     spot_light,

@@ -467,6 +467,12 @@ Description load_obj(const fs::path& path, const WarningSink& warn, const ReadLi
 
 Description read_obj(std::string_view text, const std::string& file, const fs::path& folder,
                      const WarningSink& warn, const ReadLimits& limits) {
+    return read_obj_contents(text, file, folder, warn, limits).scene;
+}
+
+ObjContents read_obj_contents(std::string_view text, const std::string& file,
+                              const fs::path& folder, const WarningSink& warn,
+                              const ReadLimits& limits) {
     const ObjScan lines(text, file);
     // Bounded before tinyobjloader stores anything: each face of n corners is n - 2 triangles.
     std::size_t triangles = 0;
@@ -505,7 +511,8 @@ Description read_obj(std::string_view text, const std::string& file, const fs::p
         }
     }
 
-    Description d;
+    ObjContents contents;
+    Description& d = contents.scene;
     d.source = file;
     for (std::size_t i = 0; i < materials.size(); ++i)
         d.materials.push_back(
@@ -544,6 +551,7 @@ Description read_obj(std::string_view text, const std::string& file, const fs::p
     if (uses_default) {
         Material m;
         m.name = "default";
+        contents.default_material = default_material;
         d.materials.push_back(m);
     }
 
@@ -553,7 +561,7 @@ Description read_obj(std::string_view text, const std::string& file, const fs::p
                      {"f", int(lines.faces.size())},
                      {"mtllib", mtl.files_read}};
     d.stats.degenerate_faces = lines.degenerate_faces;
-    return d;
+    return contents;
 }
 
 } // namespace pips::scene

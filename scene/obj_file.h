@@ -2,7 +2,9 @@
 // Wavefront OBJ meshes (and their .mtl materials) as a scene Description, read with
 // tinyobjloader. What maps onto pips's materials is in docs/scene-format.md ("OBJ meshes").
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -38,5 +40,17 @@ Description load_obj(const std::filesystem::path& path, const WarningSink& warn 
 Description read_obj(std::string_view text, const std::string& file,
                      const std::filesystem::path& folder, const WarningSink& warn = {},
                      const ReadLimits& limits = {});
+
+/// read_obj's Description, and which of its materials (if any) is the default one it gives the
+/// faces without a material of the .mtl files: the .iv reader's File node gives those faces the
+/// Material in effect instead.
+struct ObjContents {
+    Description scene;
+    std::optional<std::uint32_t> default_material; ///< into scene.materials
+};
+
+ObjContents read_obj_contents(std::string_view text, const std::string& file,
+                              const std::filesystem::path& folder, const WarningSink& warn = {},
+                              const ReadLimits& limits = {});
 
 } // namespace pips::scene

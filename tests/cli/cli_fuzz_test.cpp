@@ -177,6 +177,42 @@ std::vector<std::pair<std::string, std::string>> obj_files() {
     return cases;
 }
 
+/// .iv scenes that place OBJ meshes with File nodes (written into the fixtures' folder, beside
+/// the OBJ files of obj_files): bad names, bad meshes, bad transforms, and two good placements.
+std::vector<std::pair<std::string, std::string>> file_node_scenes() {
+    const fs::path d = fixtures();
+    const std::string header = "#Inventor V2.1 ascii\n";
+    const std::string triangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    write_fixture(d / "file-good.obj", triangle + "f 1 2 3\n");
+    write_fixture(d / "file-huge.obj", triangle + "f 1 2 99999999999999999999\n");
+    write_fixture(d / "file-empty.obj", "");
+    fs::create_directories(d / "file-folder.obj");
+    const std::vector<std::pair<std::string, std::string>> files = {
+        {"an .iv whose File has no name", "File {}\n"},
+        {"an .iv whose File names a missing .obj", "File { name \"none.obj\" }\n"},
+        {"an .iv whose File names an .obj with a huge index",
+         "Separator { File { name \"file-huge.obj\" } }\n"},
+        {"an .iv whose File names an empty .obj", "File { name \"file-empty.obj\" }\n"},
+        {"an .iv whose File names a folder", "File { name \"file-folder.obj\" }\n"},
+        {"an .iv whose File names an image", "File { name \"a.ppm\" }\n"},
+        {"an .iv whose File names /dev/zero", "File { name \"/dev/zero\" }\n"},
+        {"an .iv whose File is under a zero scale",
+         "Scale { scaleFactor 0 0 0 }\nFile { name \"file-good.obj\" }\n"},
+        {"an .iv whose File is an area light",
+         "DEF lamp_arealight File { name \"file-good.obj\" }\n"},
+        {"an .iv placing an .obj twice",
+         "PerspectiveCamera { position 0 0 5 }\nDEF m File { name \"file-good.obj\" }\n"
+         "Translation { translation 2 0 0 }\nUSE m\n"},
+    };
+    std::vector<std::pair<std::string, std::string>> cases;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const fs::path p = d / ("file-node" + std::to_string(i) + ".iv");
+        write_fixture(p, header + files[i].second);
+        cases.push_back({files[i].first, p.string()});
+    }
+    return cases;
+}
+
 std::map<std::string, Base> bases() {
     const std::string a = (fixtures() / "a.ppm").string(), b = (fixtures() / "b.ppm").string();
     return {
@@ -272,6 +308,7 @@ Tally fuzz_subcommand(const std::string& sub) {
             with("a folder", "OUT");
             with("a missing file", "OUT/missing.iv");
             for (const auto& [what, path] : obj_files()) with(what, path);
+            for (const auto& [what, path] : file_node_scenes()) with(what, path);
             with("/dev/null", "/dev/null");
             with("a folder nobody may write", "/proc/pips-fuzz");
             if (::geteuid() != 0) with("a read-only folder", "OUT/read-only/x");
