@@ -251,7 +251,8 @@ TEST_CASE("a File's name flags: useCSG makes its mesh an operand; material flags
         {}, [&](const scene::Warning& w) { warnings.push_back(w); });
     REQUIRE(f.meshes.size() == 3);
     CHECK(f.materials[f.meshes[0].triangle_materials[0]].index_of_refraction == Approx(1.3f));
-    CHECK(f.materials[f.meshes[1].triangle_materials[0]].index_of_refraction == 1.5f);
+    // red.mtl's material as written: no Ni, which tinyobjloader reads as 1; not the flag's 1.3.
+    CHECK(f.materials[f.meshes[1].triangle_materials[0]].index_of_refraction == 1.0f);
     CHECK(fs::path(f.materials[f.meshes[2].triangle_materials[0]].map(scene::MapSlot::diffuse).path)
               .filename() == "t.png");
     REQUIRE(warnings.size() == 2);

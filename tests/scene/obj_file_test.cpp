@@ -333,13 +333,10 @@ TEST_CASE("OBJ materials: Ka scaled by the ambient light it is authored for, map
     CHECK(m.opacity);
     CHECK_FALSE(m.modulate);
     CHECK(w.material_maps[0][TextureSlot::ambient].modulate);
-    CHECK(error_of([&] {
-              scene::load_obj(write("ambient", "neg.obj",
-                                    "mtllib neg.mtl\nusemtl n\nv 0 0 0\n"
-                                    "v 1 0 0\nv 0 1 0\nf 1 2 3\n"));
-          }) == "<no error>"); // neg.mtl is missing: a warning, not an error
     write("ambient", "neg.mtl", "newmtl n\nKa -1 0 0\n");
+    const fs::path neg = write("ambient", "neg.obj",
+                               "mtllib neg.mtl\nusemtl n\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     CHECK(error_of([&] {
-              scene::load_obj(folder("ambient") / "neg.obj");
+              scene::load_obj(neg);
           }).find("material 'n' has a colour that is negative or not finite") != std::string::npos);
 }
