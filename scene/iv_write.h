@@ -15,11 +15,11 @@
 // triangles of one mesh (or parts of one shape) whose materials differ in name flags or
 // textures (one DEF name and one set of Texture2 nodes serve the whole face set); a
 // reflectivity that is neither the specular colour nor grey; an ior outside [1, 10]; a
-// shininess map that decals, a bump map that modulates or an opacity map; a texture transform with rotation
-// or shear; a useCSG operand no tree uses. Not kept (equivalent, not identical): material
-// sharing (each mesh or shape gets its own copies), SourcePos, ReadStats, and names, which gain
-// the flags their data needs and lose the ones it contradicts, and are made unique among CSG
-// operands.
+// shininess map that decals, a bump map that modulates or an opacity map; a texture transform
+// with rotation or shear; a useCSG operand no tree uses. Not kept (equivalent, not identical):
+// material sharing (each mesh or shape gets its own copies), SourcePos, ReadStats, and names,
+// which gain the flags their data needs and lose the ones it contradicts, and are made unique
+// among CSG operands.
 
 #include <filesystem>
 #include <string>
