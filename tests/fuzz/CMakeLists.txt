@@ -15,7 +15,8 @@ set(PIPS_SCENE_READER_SOURCES
   ${PROJECT_SOURCE_DIR}/scene/iv_parser.cpp
   ${PROJECT_SOURCE_DIR}/scene/load.cpp
   ${PROJECT_SOURCE_DIR}/scene/name_flags.cpp
-  ${PROJECT_SOURCE_DIR}/scene/obj_file.cpp)
+  ${PROJECT_SOURCE_DIR}/scene/obj_file.cpp
+  ${PROJECT_SOURCE_DIR}/scene/obj_instance.cpp)
 set(PIPS_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer)
 # simd/ has GCC-only warning pragmas that clang reports as unknown.
