@@ -1,6 +1,8 @@
 // libFuzzer target: any bytes through the .iv reader, parse and scene building both. A
 // Description or one pips::Error are the only allowed outcomes; a crash, a sanitizer report,
-// another exception type, a hang or runaway memory is a bug.
+// another exception type, a hang or runaway memory is a bug. The OBJ files File nodes name are
+// looked for in a folder that does not exist (an error each), unless their names are absolute
+// or climb out of it with "..".
 
 #include <cstddef>
 #include <cstdint>
