@@ -26,6 +26,9 @@ struct List {
     vint<K> pc[C], pp[C];
     vint<K> np = vint<K>(0);
     vbool<K> overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
+    /// At least the largest n (np) of any lane: the slots that sweeps, fetches and writes visit,
+    /// so that a list of one span costs one slot, not C.
+    int slots = 0, pslots = 0;
 };
 
 template <int K>
@@ -45,16 +48,10 @@ inline vint<K> fetch(const vint<K> (&a)[C], const vint<K>& idx, int used = C) {
     for (int c = 0; c < used; ++c) v = select(slot_is<K>(idx, c), a[c], v);
     return v;
 }
-/// The number of slots in use in some lane: the largest n.
-template <int K, int C>
-inline int slots_used(const vint<K>& n) {
-    int used = 0;
-    while (used < C && any(float_mask(vint<K>(used) < n))) ++used;
-    return used;
-}
+/// Writes value to slot idx of the lanes m; every such idx is below used.
 template <int K, int C, class V>
-inline void put(V (&a)[C], const vint<K>& idx, const vbool<K>& m, const V& value) {
-    for (int c = 0; c < C; ++c) a[c] = select(m & slot_is<K>(idx, c), value, a[c]);
+inline void put(V (&a)[C], const vint<K>& idx, const vbool<K>& m, const V& value, int used = C) {
+    for (int c = 0; c < used; ++c) a[c] = select(m & slot_is<K>(idx, c), value, a[c]);
 }
 template <int K>
 inline vint<K> bump(const vint<K>& n, const vbool<K>& m) {
@@ -78,9 +75,13 @@ inline void push_span(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t0, con
     const vbool<K> full = float_mask(l.n == vint<K>(C));
     l.overflow = l.overflow | (m & full);
     const vbool<K> w = m & !full;
-    put<K, C>(l.t0, l.n, w, t0), put<K, C>(l.c0, l.n, w, c0), put<K, C>(l.p0, l.n, w, p0);
-    put<K, C>(l.t1, l.n, w, t1), put<K, C>(l.c1, l.n, w, c1), put<K, C>(l.p1, l.n, w, p1);
+    if (none(w)) return;
+    // The lanes written have n <= slots < C: slot `slots` is the last one they can reach.
+    const int u = l.slots < C ? l.slots + 1 : C;
+    put<K, C>(l.t0, l.n, w, t0, u), put<K, C>(l.c0, l.n, w, c0, u), put<K, C>(l.p0, l.n, w, p0, u);
+    put<K, C>(l.t1, l.n, w, t1, u), put<K, C>(l.c1, l.n, w, c1, u), put<K, C>(l.p1, l.n, w, p1, u);
     l.n = bump<K>(l.n, w);
+    l.slots = u;
 }
 template <int K, int C>
 inline void push_point(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t, const vint<K>& code,
@@ -88,17 +89,20 @@ inline void push_point(List<K, C>& l, const vbool<K>& m, const vfloat<K>& t, con
     const vbool<K> full = float_mask(l.np == vint<K>(C));
     l.overflow = l.overflow | (m & full);
     const vbool<K> w = m & !full;
-    put<K, C>(l.pt, l.np, w, t), put<K, C>(l.pc, l.np, w, code), put<K, C>(l.pp, l.np, w, prim);
+    if (none(w)) return;
+    const int u = l.pslots < C ? l.pslots + 1 : C;
+    put<K, C>(l.pt, l.np, w, t, u), put<K, C>(l.pc, l.np, w, code, u);
+    put<K, C>(l.pp, l.np, w, prim, u);
     l.np = bump<K>(l.np, w);
+    l.pslots = u;
 }
 
 /// Whether t lies in one of each lane's half-open spans.
 template <int K, int C>
 inline vbool<K> inside(const List<K, C>& l, const vfloat<K>& t) {
     vbool<K> in = vfloat<K>(0.0f) > vfloat<K>(0.0f);
-    for (int c = 0; c < C; ++c) {
+    for (int c = 0; c < l.slots; ++c) {
         const vbool<K> slot = less<K>(vint<K>(c), l.n);
-        if (none(slot)) break;
         in = in | (slot & (l.t0[c] <= t) & (t < l.t1[c]));
     }
     return in;
@@ -108,6 +112,7 @@ template <int K, int C>
 inline void clear(List<K, C>& l) {
     l.n = vint<K>(0), l.np = vint<K>(0);
     l.overflow = vfloat<K>(0.0f) > vfloat<K>(0.0f);
+    l.slots = 0, l.pslots = 0;
 }
 
 /// analytic_span for K rays: an analytic leaf's span along each whole line, in object space.
@@ -132,8 +137,14 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
     clear(out);
     const I entry(index * 4), exit(index * 4 + 2);
     if (leaf.kind != LeafKind::mesh && leaf.kind != LeafKind::surface) {
+        // One span at most, into an empty list: slot 0 is written directly.
         const ShapeSpan<K> s = analytic_span_k<K>(leaf, ray);
-        push_span(out, active & s.hit & (s.t0 < s.t1), s.t0, entry, I(0), s.t1, exit, I(0));
+        const vbool<K> m = active & s.hit & (s.t0 < s.t1);
+        if (none(m)) return;
+        out.t0[0] = s.t0, out.c0[0] = entry, out.p0[0] = I(0);
+        out.t1[0] = s.t1, out.c1[0] = exit, out.p1[0] = I(0);
+        out.n = select(m, I(1), I(0));
+        out.slots = 1;
         return;
     }
     TriangleRay<K> tri(ray);
@@ -243,7 +254,7 @@ void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
     clear(out);
     out.overflow = a.overflow | b.overflow;
     const I na = a.n + a.n, nb = b.n + b.n;
-    const int ua = slots_used<K, C>(a.n), ub = slots_used<K, C>(b.n);
+    const int ua = a.slots, ub = b.slots;
     I ia(0), ib(0);
     const vbool<K> none_mask = F(0.0f) > F(0.0f);
     vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask;
@@ -274,14 +285,14 @@ void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
         in = now;
     }
     const bool keep_inside = op == Op::intersect;
-    for (int c = 0; c < C; ++c) {
+    for (int c = 0; c < a.pslots; ++c) {
         const vbool<K> live = less<K>(I(c), a.np);
         if (none(live)) break;
         const vbool<K> ins = inside(b, a.pt[c]);
         push_point(out, live & (keep_inside ? ins : !ins), a.pt[c], a.pc[c], a.pp[c]);
     }
     if (op == Op::subtract) return;
-    for (int c = 0; c < C; ++c) {
+    for (int c = 0; c < b.pslots; ++c) {
         const vbool<K> live = less<K>(I(c), b.np);
         if (none(live)) break;
         const vbool<K> ins = inside(a, b.pt[c]);

@@ -284,7 +284,7 @@ vbool<K> combine_any(Op op, const List<K, C>& a, const List<K, C>& b, const vflo
     using F = vfloat<K>;
     using I = vint<K>;
     const I na = a.n + a.n, nb = b.n + b.n;
-    const int ua = slots_used<K, C>(a.n), ub = slots_used<K, C>(b.n);
+    const int ua = a.slots, ub = b.slots;
     I ia(0), ib(0);
     const vbool<K> none_mask = F(0.0f) > F(0.0f);
     vbool<K> in_a = none_mask, in_b = none_mask, in = none_mask, hit = none_mask, done = none_mask;
