@@ -66,6 +66,14 @@ template <int K>
 inline vbool<K> less(const vint<K>& a, const vint<K>& b) {
     return float_mask(a < b);
 }
+/// Whether the span [t0, t1) has a point in the ray's segment (tmin, tmax]. The lists keep only
+/// such spans (and surface hits in it): one that ends by tmin or starts past tmax changes no
+/// state in the segment and no boundary there, so every node's boundaries in (tmin, tmax], and
+/// the closest one, are the same with or without it; without it the sweeps are shorter.
+template <int K>
+inline vbool<K> meets_segment(const vfloat<K>& t0, const vfloat<K>& t1, const RayK<K>& ray) {
+    return (t1 > ray.tmin) & (t0 <= ray.tmax);
+}
 
 /// Appends a span to the lanes m; lanes already full overflow instead.
 template <int K, int C>
@@ -139,7 +147,7 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
     if (leaf.kind != LeafKind::mesh && leaf.kind != LeafKind::surface) {
         // One span at most, into an empty list: slot 0 is written directly.
         const ShapeSpan<K> s = analytic_span_k<K>(leaf, ray);
-        const vbool<K> m = active & s.hit & (s.t0 < s.t1);
+        const vbool<K> m = active & s.hit & (s.t0 < s.t1) & meets_segment<K>(s.t0, s.t1, ray);
         if (none(m)) return;
         out.t0[0] = s.t0, out.c0[0] = entry, out.p0[0] = I(0);
         out.t1[0] = s.t1, out.c1[0] = exit, out.p1[0] = I(0);
@@ -154,7 +162,7 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
         for (std::size_t i = 0; i < leaf.triangles.size(); ++i) {
             const TriangleInput& t = leaf.triangles[i];
             const TriangleHit<K> h = intersect_triangle<K>(tri, active, t.v0, t.v1, t.v2);
-            const vbool<K> m = h.hit & is_finite(h.t);
+            const vbool<K> m = h.hit & is_finite(h.t) & (h.t > ray.tmin) & (h.t <= ray.tmax);
             if (any(m)) push_point(out, m, h.t, entry, I(std::int32_t(i)));
         }
         return;
@@ -209,7 +217,8 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
         const vbool<K> leave = live & (xs[c] > F(0.0f)) & in;
         et = select(enter, xt[c], et);
         ep = select(enter, xp[c], ep);
-        push_span(out, leave & (et < xt[c]), et, entry, ep, xt[c], exit, xp[c]);
+        push_span(out, leave & (et < xt[c]) & meets_segment<K>(et, xt[c], ray), et, entry, ep,
+                  xt[c], exit, xp[c]);
         in = (in | enter) & !leave;
     }
 }
@@ -248,7 +257,7 @@ inline vfloat<K> merge_step(Op op, const List<K, C>& a, const List<K, C>& b, int
 }
 
 template <int K, int C>
-void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
+void combine(Op op, const List<K, C>& a, const List<K, C>& b, const RayK<K>& ray, List<K, C>& out) {
     using F = vfloat<K>;
     using I = vint<K>;
     clear(out);
@@ -281,7 +290,7 @@ void combine(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
         et = select(enter, t, et);
         ec = select(enter, code, ec);
         ep = select(enter, prim, ep);
-        push_span(out, leave, et, ec, ep, t, code, prim);
+        push_span(out, leave & meets_segment<K>(et, t, ray), et, ec, ep, t, code, prim);
         in = now;
     }
     const bool keep_inside = op == Op::intersect;
