@@ -223,6 +223,42 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
     }
 }
 
+/// Whether no lane of the list has a span, a surface hit or an overflow.
+template <int K, int C>
+inline bool is_empty(const List<K, C>& l) {
+    return none(float_mask((l.n > vint<K>(0)) | (l.np > vint<K>(0))) | l.overflow);
+}
+
+/// out = l, over the slots in use.
+template <int K, int C>
+inline void copy(const List<K, C>& l, List<K, C>& out) {
+    for (int c = 0; c < l.slots; ++c) {
+        out.t0[c] = l.t0[c], out.c0[c] = l.c0[c], out.p0[c] = l.p0[c];
+        out.t1[c] = l.t1[c], out.c1[c] = l.c1[c], out.p1[c] = l.p1[c];
+    }
+    for (int c = 0; c < l.pslots; ++c)
+        out.pt[c] = l.pt[c], out.pc[c] = l.pc[c], out.pp[c] = l.pp[c];
+    out.n = l.n, out.np = l.np, out.overflow = l.overflow;
+    out.slots = l.slots, out.pslots = l.pslots;
+}
+
+/// combine() when an operand is empty in every lane, without the sweep: a union or difference
+/// is then the other operand (or nothing, for a difference from nothing), spans, codes and
+/// surface hits in the same order, and an intersection is nothing. The operands' spans already
+/// meet the segment, so the sweep would drop none of them. Returns false when both have lanes.
+template <int K, int C>
+bool combine_trivial(Op op, const List<K, C>& a, const List<K, C>& b, List<K, C>& out) {
+    const bool a_empty = is_empty(a), b_empty = is_empty(b);
+    if (!a_empty && !b_empty) return false;
+    if (op == Op::intersect || (a_empty && op == Op::subtract) || (a_empty && b_empty)) {
+        clear(out);
+        out.overflow = a.overflow | b.overflow; // as combine: an overflowing operand taints
+    } else {
+        copy(a_empty ? b : a, out);
+    }
+    return true;
+}
+
 /// One event of the sweep that merges two operands' boundaries (combine, combine_any): the
 /// nearer next boundary of each lane among has_a / has_b (slot i / 2 of an operand, its exit when
 /// i is odd), which operands it belongs to (at_a, at_b; both on a tie), the operands' in/out

@@ -254,7 +254,7 @@ void evaluate(const Walk<K>& w, std::int32_t node, vbool<K> active, bool tested,
     List<K, C> a, b;
     evaluate_operands<K, C>(w, n, active, ra, rb, a, b, level + 1);
     if (w.counters) ++w.counters->combines;
-    combine<K, C>(n.op, a, b, w.ray, out);
+    if (!combine_trivial<K, C>(n.op, a, b, out)) combine<K, C>(n.op, a, b, w.ray, out);
 }
 
 /// Whether a list has a span end or surface hit in (tmin, tmax].
