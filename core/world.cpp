@@ -72,6 +72,20 @@ World build_world(WorldInput in, const bvh::Config& config, bvh::BuildReport* re
     World w;
     w.name = std::move(in.name);
     w.geometry = Geometry::build(in.geometry, config, report);
+    // What each primitive lets through to a light, for shadow rays (Geometry::transmit).
+    if (std::any_of(in.materials.begin(), in.materials.end(),
+                    [](const Material& m) { return m.transparency > 0.0f; })) {
+        Transmission pass;
+        const auto passed = [&](const std::vector<int>& material, std::vector<Vec3>& out) {
+            out.resize(material.size());
+            for (std::size_t i = 0; i < material.size(); ++i)
+                out[i] = in.materials[std::size_t(material[i])].passed();
+        };
+        passed(in.triangle_material, pass.triangle), passed(in.sphere_material, pass.sphere);
+        passed(in.cylinder_material, pass.cylinder), passed(in.box_material, pass.box);
+        passed(in.csg_material, pass.csg);
+        w.geometry.set_transmission(std::move(pass));
+    }
     w.materials = std::move(in.materials);
     w.triangle_material = std::move(in.triangle_material);
     w.sphere_material = std::move(in.sphere_material);

@@ -364,6 +364,34 @@ inline Vec3 boundary_normal(const Tree& tree, std::int32_t code, std::int32_t pr
     return (code & 1) ? -n : n;
 }
 
+/// The reachable lanes of every node (in buffer) under Culling::leaf_bounds, or null for
+/// Culling::node_bounds: what a Walk of the lanes live needs.
+template <int K>
+std::uint32_t* reach_of(const Tree& tree, const RayK<K>& ray, const vbool<K>& live,
+                        ReachBuffer& buffer) {
+    if (tree.culling() != Culling::leaf_bounds) return nullptr;
+    const std::uint32_t bits = movemask(live & segment_meets<K>(tree.bounds(), ray));
+    std::uint32_t* reach = buffer.get(tree.nodes().size());
+    if (bits)
+        reachable<K>(tree, ray, bits, reach);
+    else
+        reach[tree.root()] = 0;
+    return reach;
+}
+
+/// The product of pass(leaf, prim) over the boundaries of one lane's spans and surface hits
+/// that lie in (tmin, tmax]; each array holds K lanes per slot.
+template <int K, class Pass>
+Vec3 lane_passes(const float* t, const std::int32_t* code, const std::int32_t* prim, int n,
+                 int lane, float tmin, float tmax, Pass& pass) {
+    Vec3 through{1, 1, 1};
+    for (int c = 0; c < n; ++c) {
+        const std::size_t j = std::size_t(c) * K + std::size_t(lane);
+        if (t[j] > tmin && t[j] <= tmax) through = through * pass(code[j] >> 2, prim[j]);
+    }
+    return through;
+}
+
 } // namespace packet
 
 /// Closest hit of K rays; inactive lanes are misses. C is the per-lane capacity (small values
@@ -383,16 +411,7 @@ CsgHitK<K> intersect(const Tree& tree, const RayK<K>& ray, const vbool<K>& activ
     if (tree.nodes().empty() || none(live)) return h;
     packet::List<K, C> l;
     packet::ReachBuffer buffer;
-    std::uint32_t* reach = nullptr;
-    if (tree.culling() == Culling::leaf_bounds) {
-        const std::uint32_t bits = movemask(live & packet::segment_meets<K>(tree.bounds(), ray));
-        reach = buffer.get(tree.nodes().size());
-        if (bits)
-            packet::reachable<K>(tree, ray, bits, reach);
-        else
-            reach[tree.root()] = 0;
-    }
-    const packet::Walk<K> walk{tree, ray, reach, counters};
+    const packet::Walk<K> walk{tree, ray, packet::reach_of<K>(tree, ray, live, buffer), counters};
     packet::evaluate<K, C>(walk, tree.root(), live, false, l, 0);
     // First span boundary in (tmin, tmax], then surface hits: lower (leaf, prim) wins ties.
     I code(-1), prim(-1);
@@ -492,16 +511,7 @@ vbool<K> occluded(const Tree& tree, const RayK<K>& ray, const vbool<K>& active,
     const vbool<K> live = active & finite_rays<K>(ray);
     if (tree.nodes().empty() || none(live)) return live & !live;
     packet::ReachBuffer buffer;
-    std::uint32_t* reach = nullptr;
-    if (tree.culling() == Culling::leaf_bounds) {
-        const std::uint32_t bits = movemask(live & packet::segment_meets<K>(tree.bounds(), ray));
-        reach = buffer.get(tree.nodes().size());
-        if (bits)
-            packet::reachable<K>(tree, ray, bits, reach);
-        else
-            reach[tree.root()] = 0;
-    }
-    const packet::Walk<K> walk{tree, ray, reach, counters};
+    const packet::Walk<K> walk{tree, ray, packet::reach_of<K>(tree, ray, live, buffer), counters};
     vbool<K> overflow = live & !live;
     vbool<K> hit = live & packet::evaluate_any<K, C>(walk, tree.root(), live, overflow);
     const std::uint32_t redo = movemask(live & overflow);
@@ -512,6 +522,65 @@ vbool<K> occluded(const Tree& tree, const RayK<K>& ray, const vbool<K>& active,
     for (int i = 0; i < K; ++i)
         if ((redo >> i & 1) && occluded1(tree, rays[i], counters)) bits |= 1u << i;
     return lane_mask<K>(bits);
+}
+
+/// What the tree lets through along each lane's segment (tmin, tmax] toward a light: the
+/// product of pass(leaf, prim) (a Vec3: 0 for an opaque surface) over every boundary of the
+/// constructed volume and every surviving surface hit in the segment, all from one evaluation;
+/// (1, 1, 1) where there is none, and for inactive lanes. A shadow ray then crosses the tree
+/// once, instead of once per surface. Lanes whose lists overflow are evaluated by the scalar
+/// evaluator (the oracle), as in intersect.
+template <int K, int C = kSpanCapacity, class Pass>
+Vec3v<K> transmit(const Tree& tree, const RayK<K>& ray, const vbool<K>& active, Pass&& pass,
+                  EvalCounters* counters = nullptr) {
+    Vec3v<K> through(Vec3{1, 1, 1});
+    const vbool<K> live = active & finite_rays<K>(ray);
+    if (tree.nodes().empty() || none(live)) return through;
+    packet::ReachBuffer buffer;
+    const packet::Walk<K> walk{tree, ray, packet::reach_of<K>(tree, ray, live, buffer), counters};
+    packet::List<K, C> l;
+    packet::evaluate<K, C>(walk, tree.root(), live, false, l, 0);
+    const std::uint32_t redo = movemask(live & l.overflow);
+    const std::uint32_t lanes =
+        movemask(live & !l.overflow &
+                 (packet::less<K>(vint<K>(0), l.n) | packet::less<K>(vint<K>(0), l.np)));
+    if (!(lanes | redo)) return through;
+    // The boundaries lane by lane: a segment crosses few of them (a die: 2 to 6).
+    alignas(64) float t[2 * C * K], pt[C * K], tmin[K], tmax[K];
+    alignas(64) std::int32_t code[2 * C * K], prim[2 * C * K], pcode[C * K], pprim[C * K];
+    alignas(64) std::int32_t n[K], np[K];
+    for (int c = 0; c < l.slots; ++c) {
+        store(t + 2 * c * K, l.t0[c]), store(t + (2 * c + 1) * K, l.t1[c]);
+        store(code + 2 * c * K, l.c0[c]), store(code + (2 * c + 1) * K, l.c1[c]);
+        store(prim + 2 * c * K, l.p0[c]), store(prim + (2 * c + 1) * K, l.p1[c]);
+    }
+    for (int c = 0; c < l.pslots; ++c)
+        store(pt + c * K, l.pt[c]), store(pcode + c * K, l.pc[c]), store(pprim + c * K, l.pp[c]);
+    store(n, l.n), store(np, l.np), store(tmin, ray.tmin), store(tmax, ray.tmax);
+    alignas(64) float x[K], y[K], z[K];
+    store(x, through.x), store(y, through.y), store(z, through.z);
+    for (std::uint32_t bits = lanes; bits; bits &= bits - 1) {
+        const int i = std::countr_zero(bits);
+        const Vec3 f = packet::lane_passes<K>(t, code, prim, 2 * n[i], i, tmin[i], tmax[i], pass) *
+                       packet::lane_passes<K>(pt, pcode, pprim, np[i], i, tmin[i], tmax[i], pass);
+        x[i] = f.x, y[i] = f.y, z[i] = f.z;
+    }
+    if (redo) {
+        Ray rays[K];
+        split_rays<K>(ray, rays);
+        for (std::uint32_t bits = redo; bits; bits &= bits - 1) {
+            const int i = std::countr_zero(bits);
+            const Spans s = evaluate(tree, tree.root(), rays[i]);
+            Vec3 f{1, 1, 1};
+            const auto cross = [&](const Boundary& b) {
+                if (b.t > rays[i].tmin && b.t <= rays[i].tmax) f = f * pass(b.leaf, b.prim);
+            };
+            for (const Span& span : s.spans) cross(span.in), cross(span.out);
+            for (const Boundary& b : s.points) cross(b);
+            x[i] = f.x, y[i] = f.y, z[i] = f.z;
+        }
+    }
+    return {load<K>(x), load<K>(y), load<K>(z)};
 }
 
 } // namespace pips::csg

@@ -57,6 +57,10 @@ struct Geometry::Data {
     std::vector<csg::Tree> csg; // CSG trees in leaf order
     AABB bounds;
     std::size_t triangles = 0, shape_total = 0;
+    /// For transmit (set_transmission): the table by input index, and its entries in leaf order.
+    bool transmits = false;
+    Transmission pass;
+    std::vector<Vec3> triangle_pass, shape_pass[3];
 
     Vec3 v0(std::size_t i) const { return {x0[i], y0[i], z0[i]}; }
     Vec3 v1(std::size_t i) const { return {x1[i], y1[i], z1[i]}; }
@@ -361,13 +365,24 @@ void finish_hit(const Data& d, Hit& h) {
 
 // ---- packets -------------------------------------------------------------------------------
 
+/// What a transmit traversal carries per lane besides the any-hit state: the light let through
+/// so far, and the lanes left to the caller (Geometry::transmit).
+template <int K>
+struct Passing {
+    Vec3v<K> through;
+    vbool<K> redo;
+};
+
 /// K rays against the primitives of a leaf; `live` are the lanes that may reach it. Closest hit:
 /// tmax and hit shrink per lane. Any hit: occluded lanes join `occluded` and leave `active`;
-/// returns true when no active lane is left. Closest hit: returns whether some lane hit.
-template <int K, bool kAny>
+/// returns true when no active lane is left. Closest hit: returns whether some lane hit. With
+/// kThrough (an any-hit traversal for transmit), a CSG tree's boundaries multiply the lanes'
+/// pass->through and occlude only the lanes it leaves dark, and a transparent surface of another
+/// kind ends its lanes as pass->redo.
+template <int K, bool kAny, bool kThrough = false>
 bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, const RayK<K>& rays,
                  TriangleRay<K>& tri, vbool<K> live, vbool<K>& active, vfloat<K>& tmax,
-                 HitK<K>& hit, vbool<K>& occluded) {
+                 HitK<K>& hit, vbool<K>& occluded, Passing<K>* pass = nullptr) {
     bool shrank = false;
     using F = vfloat<K>;
     // With one permutation for all lanes (coherent packets), the coordinate arrays are picked
@@ -403,7 +418,20 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
         } else if (kind == PrimKind::csg) {
             RayK<K> r = rays;
             r.tmax = tmax;
-            if constexpr (kAny) {
+            if constexpr (kThrough) {
+                const csg::Tree& tree = d.csg[i];
+                const auto passes = [&](std::int32_t leaf, std::int32_t prim) {
+                    std::int32_t k, p;
+                    resolve_csg(d, std::int32_t(i), leaf, prim, k, p);
+                    return d.pass.of(PrimKind(k), p);
+                };
+                pass->through = select(
+                    live, pass->through * csg::transmit<K>(tree, r, live, passes), pass->through);
+                const vfloat<K> zero(0.0f);
+                got = live & (pass->through.x <= zero) & (pass->through.y <= zero) &
+                      (pass->through.z <= zero);
+                if (none(got)) continue;
+            } else if constexpr (kAny) {
                 got = live & csg::occluded<K>(d.csg[i], r, live);
                 if (none(got)) continue;
             } else {
@@ -428,6 +456,13 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
                 hit.ng = select(got, ng, hit.ng);
                 hit.u = select(got, F(0.0f), hit.u);
                 hit.v = select(got, F(0.0f), hit.v);
+            }
+        }
+        if constexpr (kThrough) {
+            if (kind != PrimKind::csg) {
+                const Vec3& f = kind == PrimKind::triangle ? d.triangle_pass[i]
+                                                           : d.shape_pass[shape_slot(kind)][i];
+                if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) pass->redo = pass->redo | got;
             }
         }
         if constexpr (kAny) {
@@ -498,9 +533,10 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
 /// saved: 0.8x on the card pile's camera rays; without the test at leaves, the loose frustum of
 /// shadow rays from spread origins tested 60 triangles per ray on the 1M-triangle pile instead of
 /// ~15.) Embree's coherent packet path traverses with a frustum too.
-template <int K, bool kAny, bool kCount>
+template <int K, bool kAny, bool kCount, bool kThrough = false>
 void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
-                          vbool<K>& occluded, bvh::TraversalStats* stats) {
+                          vbool<K>& occluded, bvh::TraversalStats* stats,
+                          Passing<K>* pass = nullptr) {
     using F = vfloat<K>;
     using F8 = vfloat<bvh::kWide>;
     const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
@@ -551,8 +587,9 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
             PIPS_COUNT(packet_steps, 1);
             PIPS_COUNT(active_lanes, std::uint64_t(pips::count(live)));
             PIPS_COUNT(prim_tests, std::uint64_t(count) * std::uint64_t(pips::count(live)));
-            if (leaf_packet<K, kAny>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu), rays, tri,
-                                     live, active, tmax, hit, occluded)) {
+            if (leaf_packet<K, kAny, kThrough>(d, e.child, count, PrimKind((e.meta >> 8) & 0xffu),
+                                               rays, tri, live, active, tmax, hit, occluded,
+                                               pass)) {
                 // Any hit: no lane left. Closest hit: the bound tightens only after a hit.
                 if constexpr (kAny)
                     return;
@@ -945,6 +982,72 @@ void Geometry::occluded(const RayStream& rays, std::size_t first, std::size_t la
         const vbool<W> active = rays.active<W>(i) & first_lanes<W>(int(last - i));
         const std::uint32_t bits = movemask(occluded<W>(rays.packet<W>(i), active, stats));
         for (int l = 0; l < W; ++l) out[i + std::size_t(l)] = (bits >> l) & 1u;
+    }
+}
+
+const Vec3& Transmission::of(PrimKind kind, std::int32_t prim) const {
+    static const Vec3 kOpaque{0, 0, 0};
+    const std::vector<Vec3>* list[] = {&triangle, &sphere, &cylinder, &box, &csg};
+    const std::vector<Vec3>& l = *list[int(kind)];
+    return prim >= 0 && std::size_t(prim) < l.size() ? l[std::size_t(prim)] : kOpaque;
+}
+
+void Geometry::set_transmission(Transmission pass) {
+    Data& d = *data_;
+    d.pass = std::move(pass);
+    d.triangle_pass.resize(d.triangle_id.size());
+    for (std::size_t i = 0; i < d.triangle_id.size(); ++i)
+        d.triangle_pass[i] = d.pass.of(PrimKind::triangle, d.triangle_id[i]);
+    for (int slot = 0; slot < 3; ++slot) {
+        const PrimKind kind = PrimKind(slot + int(PrimKind::sphere));
+        d.shape_pass[slot].resize(d.shape_id[slot].size());
+        for (std::size_t i = 0; i < d.shape_id[slot].size(); ++i)
+            d.shape_pass[slot][i] = d.pass.of(kind, d.shape_id[slot][i]);
+    }
+    d.transmits = true;
+}
+
+namespace {
+
+/// transmit() for one packet: through and redo per lane (see Geometry::transmit).
+template <int K>
+void transmit_packet(const Data& d, const RayK<K>& rays, const vbool<K>& active, Passing<K>& pass) {
+    const vbool<K> live = active & finite_rays<K>(rays);
+    pass.through = Vec3v<K>(Vec3{1, 1, 1});
+    pass.redo = live & !live;
+    if (d.nodes.empty() || none(live)) return;
+    if (!d.transmits || !d.config.wide_packets || !coherent<K>(rays, live)) {
+        pass.redo = live;
+        return;
+    }
+    HitK<K> unused_hit = miss_hits<K>(rays.tmax);
+    vbool<K> blocked = live & !live;
+    traverse_packet_wide<K, true, false, true>(d, rays, live, unused_hit, blocked, nullptr, &pass);
+    pass.through = select(blocked & !pass.redo, Vec3v<K>(Vec3{0, 0, 0}), pass.through);
+}
+
+} // namespace
+
+void Geometry::transmit(const RayStream& rays, std::vector<Vec3>& through,
+                        std::vector<std::uint8_t>& redo) const {
+    through.assign(rays.padded_size(), Vec3{1, 1, 1});
+    redo.assign(rays.padded_size(), 0);
+    thread_local OctantBins bins;
+    const bool binned = bins.bin(rays);
+    const RayStream& traced = binned ? bins.rays : rays;
+    for (std::size_t i = 0; i < traced.size(); i += W) {
+        Passing<W> pass;
+        transmit_packet<W>(*data_, traced.packet<W>(i), traced.active<W>(i), pass);
+        alignas(64) float x[W], y[W], z[W];
+        store(x, pass.through.x), store(y, pass.through.y), store(z, pass.through.z);
+        const std::uint32_t again = movemask(pass.redo);
+        for (int l = 0; l < W && i + std::size_t(l) < traced.size(); ++l) {
+            const std::uint32_t from = binned ? bins.source[i + std::size_t(l)] : 0u;
+            if (from == ~0u) continue; // padding of an octant's group
+            const std::size_t j = binned ? from : i + std::size_t(l);
+            through[j] = {x[l], y[l], z[l]};
+            redo[j] = (again >> l) & 1u;
+        }
     }
 }
 

@@ -27,6 +27,15 @@ struct GeometryInput {
     std::vector<csg::Tree> csg;
 };
 
+/// What each primitive lets through to a light, for Geometry::transmit: per kind and input
+/// index (as Hit::kind and Hit::prim after a hit), a colour; (0, 0, 0) for an opaque surface.
+/// Lists may be left empty (everything of that kind is opaque).
+struct Transmission {
+    std::vector<Vec3> triangle, sphere, cylinder, box, csg;
+
+    const Vec3& of(PrimKind kind, std::int32_t prim) const;
+};
+
 class Geometry {
 public:
     /// Builds the BVH (binned SAH, parallel) and the per-kind SoA arrays in BVH order.
@@ -72,6 +81,19 @@ public:
                    bvh::TraversalStats* stats = nullptr) const;
     void occluded(const RayStream& rays, std::size_t first, std::size_t last,
                   std::vector<std::uint8_t>& occluded, bvh::TraversalStats* stats = nullptr) const;
+
+    /// The table transmit() reads; until set, transmit() leaves every ray to the caller.
+    void set_transmission(Transmission pass);
+    /// For each ray of a stream (a segment toward a light): the product of what every surface it
+    /// crosses in (tmin, tmax] lets through, (0, 0, 0) once it crosses an opaque one, from one
+    /// traversal that does not stop at transparent surfaces; a CSG tree adds all its boundaries
+    /// in the segment from one evaluation. redo[i] = 1 (through[i] unspecified) for the rays
+    /// this does not answer: those that cross a transparent surface outside a CSG tree (a
+    /// triangle could be crossed twice at a shared edge, or stored twice in the tree) or whose
+    /// packet is not coherent; the caller traces them surface by surface with intersect. Both
+    /// results are sized to rays.padded_size().
+    void transmit(const RayStream& rays, std::vector<Vec3>& through,
+                  std::vector<std::uint8_t>& redo) const;
 
     AABB bounds() const;
     std::size_t triangle_count() const;

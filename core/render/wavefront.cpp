@@ -21,13 +21,6 @@ namespace {
 
 /// Transparent surfaces a shadow ray passes through at most (then it counts as blocked).
 constexpr int kMaxShadowSurfaces = 16;
-/// The colour a transparent surface filters light by, refracted or on its way to a light: its
-/// diffuse colour scaled so its largest channel is 1 (white for a black diffuse colour), so that
-/// the transparency alone says how much of the dominant colour passes.
-inline Vec3 filter_colour(const Material& m) {
-    const float top = max_component(m.diffuse);
-    return top > 0.0f ? m.diffuse * (1.0f / top) : Vec3{1, 1, 1};
-}
 
 /// Area lights: shading points whose path weight is below this in every channel send one shadow
 /// ray instead of the rule's 8 or 68 (corners) or 9 or 45 (seed); see shade_area_lights.
@@ -64,6 +57,7 @@ struct Scratch {
     Wave current, next;
     std::vector<Wave> shadow; ///< one per light; weight holds the light's unshadowed term
     RayStream through;        ///< shadow rays going on past transparent surfaces
+    RayStream redo_rays;      ///< shadow rays that transmittance_by_hits traces
     std::vector<std::uint32_t> through_of;  ///< the original shadow ray of each
     std::vector<Vec3> transmitted;          ///< per shadow ray: the light that gets through
     std::vector<Vec3> area_first;           ///< per area point: its first traced ray's light
@@ -114,28 +108,13 @@ void push_area_rays(const World& world, Scratch& sc, const std::vector<std::uint
     }
 }
 
-/// What fraction of the light gets through along each shadow ray of `rays` (each ray a segment
-/// to the light): 0 where an opaque surface blocks it, else the product of the transparency times
-/// the diffuse colour of every transparent surface it passes (at most kMaxShadowSurfaces). In
-/// scenes without transparent materials, the any-hit kernel alone.
-void transmittance(const World& world, bool transparent_scene, const RayStream& rays, Scratch& sc,
-                   WaveCounters& counters, RayLog* log) {
-    const std::size_t n = rays.size();
-    if (log) log->record(RayLog::Kind::shadow, rays);
-    sc.transmitted.assign(n, Vec3{0, 0, 0});
-    counters.shadow += n;
-    if (!transparent_scene) {
-        world.geometry.occluded(rays, sc.blocked);
-        for (std::size_t i = 0; i < n; ++i)
-            if (!sc.blocked[i]) sc.transmitted[i] = {1, 1, 1};
-        return;
-    }
-    // Closest hits, each transparent surface passing the light on attenuated and tinted, until
-    // the light or an opaque surface.
-    for (std::size_t i = 0; i < n; ++i) sc.transmitted[i] = {1, 1, 1};
+/// Transmittance surface by surface: closest hits, each transparent surface passing the light on
+/// attenuated and tinted, until the light or an opaque surface (at most kMaxShadowSurfaces).
+/// For the rays Geometry::transmit leaves to its caller; sc.transmitted[of[i]] is multiplied.
+void transmittance_by_hits(const World& world, const RayStream& rays, std::vector<std::uint32_t> of,
+                           Scratch& sc, WaveCounters& counters) {
     const RayStream* current = &rays;
-    std::vector<std::uint32_t> of(n), next_of;
-    for (std::size_t i = 0; i < n; ++i) of[i] = std::uint32_t(i);
+    std::vector<std::uint32_t> next_of;
     RayStream pending;
     for (int pass = 0; current->size() > 0; ++pass) {
         world.geometry.intersect(*current, sc.hits);
@@ -146,9 +125,8 @@ void transmittance(const World& world, bool transparent_scene, const RayStream& 
             Hit hit;
             hit.prim = sc.hits.prim[i], hit.kind = sc.hits.kind[i];
             const Material& m = world.materials[std::size_t(world.material_of(hit))];
-            carried = carried * (filter_colour(m) * m.transparency);
-            if (m.transparency <= 0.0f || pass >= kMaxShadowSurfaces ||
-                max_component(carried) <= 0.0f) {
+            carried = carried * m.passed();
+            if (pass >= kMaxShadowSurfaces || max_component(carried) <= 0.0f) {
                 carried = {0, 0, 0};
                 continue;
             }
@@ -166,6 +144,37 @@ void transmittance(const World& world, bool transparent_scene, const RayStream& 
         std::swap(of, next_of);
         current = &pending;
     }
+}
+
+/// What fraction of the light gets through along each shadow ray of `rays` (each ray a segment
+/// to the light): 0 where an opaque surface blocks it, else the product of the transparency times
+/// the filter colour of every transparent surface it passes. In scenes without transparent
+/// materials, the any-hit kernel alone; with them, one traversal that multiplies as it goes
+/// (Geometry::transmit: a CSG solid's surfaces from one evaluation), and surface by surface
+/// the rays it leaves (transparent triangles or shapes outside CSG, incoherent packets).
+void transmittance(const World& world, bool transparent_scene, const RayStream& rays, Scratch& sc,
+                   WaveCounters& counters, RayLog* log) {
+    const std::size_t n = rays.size();
+    if (log) log->record(RayLog::Kind::shadow, rays);
+    counters.shadow += n;
+    if (!transparent_scene) {
+        sc.transmitted.assign(n, Vec3{0, 0, 0});
+        world.geometry.occluded(rays, sc.blocked);
+        for (std::size_t i = 0; i < n; ++i)
+            if (!sc.blocked[i]) sc.transmitted[i] = {1, 1, 1};
+        return;
+    }
+    world.geometry.transmit(rays, sc.transmitted, sc.blocked);
+    sc.transmitted.resize(n);
+    std::vector<std::uint32_t> of;
+    sc.redo_rays.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (sc.blocked[i]) {
+            sc.transmitted[i] = {1, 1, 1};
+            sc.redo_rays.push(rays.ray(i));
+            of.push_back(std::uint32_t(i));
+        }
+    if (!of.empty()) transmittance_by_hits(world, sc.redo_rays, std::move(of), sc, counters);
 }
 
 /// Traces the pushed area-light shadow rays and adds what gets through per point; a point's
@@ -537,7 +546,7 @@ void shade_waves(const World& world, const RayStream& camera, const WaveSettings
             if (m.transparency > 0.0f) {
                 // Snell: eta = n_from / n_to, the solid's index inside, 1 outside.
                 const float eta = leaving ? m.ior : 1.0f / m.ior;
-                Vec3 wt = w * filter_colour(m) * m.transparency;
+                Vec3 wt = w * m.filter_colour() * m.transparency;
                 const Vec3 d = normalize(ray.dir);
                 if (settings.schlick) {
                     const float r = leaving ? schlick(-dot(d, nrm), m.ior, 1.0f)

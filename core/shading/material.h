@@ -21,6 +21,17 @@ struct Material {
     std::optional<Vec3> reflectivity;
 
     Vec3 mirror_weight() const { return reflectivity ? *reflectivity : specular; }
+    /// The colour the surface filters light by, refracted or on its way to a light: the diffuse
+    /// colour scaled so its largest channel is 1 (white for a black diffuse colour), so that the
+    /// transparency alone says how much of the dominant colour passes.
+    Vec3 filter_colour() const {
+        const float top = max_component(diffuse);
+        return top > 0.0f ? diffuse * (1.0f / top) : Vec3{1, 1, 1};
+    }
+    /// What passes through the surface: the filter colour times the transparency (0: opaque).
+    Vec3 passed() const {
+        return transparency > 0.0f ? filter_colour() * transparency : Vec3{0, 0, 0};
+    }
 };
 
 } // namespace pips
