@@ -15,6 +15,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "core/bvh/clip.h"
 #include "simd/width.h"
 
 namespace pips::bvh {
@@ -30,6 +31,14 @@ constexpr std::uint32_t kParallelSize = 1u << 16;
 constexpr std::uint32_t kBlock = 1u << 14;
 /// Nodes up to this size bin without clearing the bins first (Bins::add_sparse).
 constexpr std::uint32_t kSparseSize = 64;
+/// Spatial splits (Stich et al. 2009) are tried where the best object split's children overlap
+/// by this fraction of the node's half area (Embree's SPATIAL_ASPLIT_OVERLAP_THRESHOLD, 0.1,
+/// kernels/builders/heuristic_spatial_array.h) and by Stich et al.'s alpha = 1e-5 of the root's,
+/// so that deep, small nodes do not spend the budget. Spatial bins per axis: Embree's 16.
+constexpr float kOverlapOfNode = 0.1f;
+constexpr float kOverlapOfRoot = 1e-5f;
+constexpr int kSpatialBins = 16;
+constexpr std::uint32_t kTriangleBit = 1u << std::uint32_t(PrimKind::triangle);
 
 /// One box is one 4-lane row per corner (x, y, z and a spare lane), the width of an SSE register.
 using F4 = xsimd::batch<float, xsimd::sse4_2>;
@@ -95,6 +104,17 @@ struct Info {
 
 inline std::uint32_t kind_bit(const Ref& r) {
     return 1u << (std::bit_cast<std::uint32_t>(r.hi[3]) & 31u);
+}
+inline std::uint32_t index_of(const Ref& r) {
+    return std::bit_cast<std::uint32_t>(r.lo[3]);
+}
+inline AABB box_of(const Ref& r) {
+    return {{r.lo[0], r.lo[1], r.lo[2]}, {r.hi[0], r.hi[1], r.hi[2]}};
+}
+/// r with its box replaced by b (index and kind kept).
+inline Ref with_box(Ref r, const AABB& b) {
+    for (int k = 0; k < 3; ++k) r.lo[k] = b.lo[k], r.hi[k] = b.hi[k];
+    return r;
 }
 /// AABB::centroid, lane for lane.
 inline F4 centroid(const F4& lo, const F4& hi) {
@@ -307,6 +327,90 @@ struct Buffer {
     T* get() const { return data.get(); }
 };
 
+/// The cheapest spatial split of a node: triangles crossing the plane x[axis] = pos are cut in
+/// two, the other references go by their centroid.
+struct SpatialSplit {
+    int axis = -1;
+    float pos = 0.0f;
+    float cost = kInf; ///< sum over both sides of half area times count, as Split::cost
+    std::uint32_t left = 0, right = 0; ///< references on each side, crossing ones counted twice
+};
+
+/// Spatial binning (Stich et al. 2009, section 4): kSpatialBins equal slabs of the node's
+/// bounds per axis. A triangle whose box spans several slabs is cut at each slab boundary it
+/// crosses (split_triangle), each piece's bounds going to its slab; it enters the count of its
+/// first slab and leaves from its last, so a plane's left count is the entries before it and its
+/// right count the exits after it. Other kinds are never cut: they bin whole by centroid.
+SpatialSplit spatial_find(const Ref* refs, std::uint32_t n, const Info& info,
+                          std::span<const TriangleInput> triangles) {
+    const AABB node = to_aabb(info.lo, info.hi);
+    AABB box[3][kSpatialBins];
+    std::uint32_t enter[3][kSpatialBins] = {}, leave[3][kSpatialBins] = {};
+    float scale[3];
+    for (int k = 0; k < 3; ++k) {
+        const float extent = node.hi[k] - node.lo[k];
+        scale[k] = extent > 0.0f ? float(kSpatialBins) * (1.0f - 1e-6f) / extent : 0.0f;
+    }
+    auto bin_of = [&](int k, float x) {
+        return std::clamp(int((x - node.lo[k]) * scale[k]), 0, kSpatialBins - 1);
+    };
+    auto plane = [&](int k, int b) {
+        return node.lo[k] + (node.hi[k] - node.lo[k]) * (float(b) / float(kSpatialBins));
+    };
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const Ref& r = refs[i];
+        const AABB b = box_of(r);
+        const bool splittable = kind_bit(r) == kTriangleBit && index_of(r) < triangles.size();
+        for (int k = 0; k < 3; ++k) {
+            if (scale[k] == 0.0f) continue;
+            const int first = bin_of(k, b.lo[k]), last = bin_of(k, b.hi[k]);
+            if (first == last || !splittable) {
+                const int c = splittable ? first : bin_of(k, 0.5f * (b.lo[k] + b.hi[k]));
+                box[k][c].extend(b);
+                ++enter[k][c], ++leave[k][c];
+                continue;
+            }
+            const TriangleInput& t = triangles[index_of(r)];
+            AABB rest = b;
+            for (int j = first; j < last; ++j) {
+                const AABB cut = rest;
+                AABB piece;
+                split_triangle(t.v0, t.v1, t.v2, k, plane(k, j + 1), cut, piece, rest);
+                box[k][j].extend(piece);
+            }
+            box[k][last].extend(rest);
+            ++enter[k][first], ++leave[k][last];
+        }
+    }
+    SpatialSplit best;
+    for (int k = 0; k < 3; ++k) {
+        if (scale[k] == 0.0f) continue;
+        float right_area[kSpatialBins];
+        std::uint32_t right_count[kSpatialBins];
+        AABB acc;
+        std::uint32_t count = 0;
+        for (int j = kSpatialBins - 1; j > 0; --j) {
+            acc.extend(box[k][j]);
+            count += leave[k][j];
+            right_area[j] = acc.half_area(), right_count[j] = count;
+        }
+        acc = AABB::empty();
+        count = 0;
+        for (int j = 1; j < kSpatialBins; ++j) {
+            acc.extend(box[k][j - 1]);
+            count += enter[k][j - 1];
+            if (count == 0 || right_count[j] == 0) continue;
+            const float cost =
+                acc.half_area() * float(count) + right_area[j] * float(right_count[j]);
+            if (cost < best.cost) {
+                best.axis = k, best.pos = plane(k, j), best.cost = cost;
+                best.left = count, best.right = right_count[j];
+            }
+        }
+    }
+    return best;
+}
+
 inline std::uint32_t block_count(std::uint32_t n) {
     return (n + kBlock - 1) / kBlock;
 }
@@ -317,11 +421,19 @@ struct Builder {
     /// Two buffers of Refs: large nodes partition from one into the other (a stable, parallel
     /// scatter), small nodes in place. Every node knows which buffer holds its range.
     Ref* buffer[2];
-    /// Node slots: a subtree over n primitives owns 2n - 2 slots for its descendants, so the
-    /// slot of every node is fixed by the split counts alone, whatever ran where. Unused slots
-    /// (below leaves) are dropped when the tree is compacted.
+    /// Node slots: a subtree whose range may grow to c references (below) owns 2c - 2 slots for
+    /// its descendants, so the slot of every node is fixed by the split counts alone, whatever
+    /// ran where. Unused slots (below leaves) are dropped when the tree is compacted.
     Node* slots;
-    PrimRef* out; ///< the leaf order, written by the leaves
+    PrimRef* out; ///< the leaf order, written by the leaves at their range's positions
+    /// Spatial splits: the triangles the references cut, and the root's half area. Every node
+    /// owns its range [begin, end) and room up to `cap` for the duplicates its subtree makes
+    /// (cap = end everywhere without spatial splits). A split shares the room left between the
+    /// children in proportion to their counts, as Embree does (setExtentedRanges in
+    /// kernels/builders/heuristic_spatial_array.h).
+    std::span<const TriangleInput> triangles;
+    bool spatial = false;
+    double root_area = 0.0; ///< in double: a scene of huge coordinates overflows float's
 
     struct Result {
         int depth;
@@ -344,8 +456,27 @@ struct Builder {
         return {depth, 1};
     }
 
-    Result build(int which, std::uint32_t begin, std::uint32_t end, const Info& info,
-                 std::uint32_t slot, std::uint32_t desc, int depth) {
+    /// The room a node's children get: of the spare room after its references (which end at
+    /// `end`), the left child's share by its count; the right range moves up by that share.
+    /// Moves only the head of the right range when that is shorter (Embree's
+    /// moveExtentedRange): references within a range have no order.
+    static std::uint32_t left_room(std::uint32_t begin, std::uint32_t mid, std::uint32_t end,
+                                   std::uint32_t cap) {
+        if (cap <= end) return 0;
+        const std::uint64_t spare = cap - end, nl = mid - begin, n = end - begin;
+        return std::uint32_t(spare * nl / n);
+    }
+    static void move_right(Ref* refs, std::uint32_t mid, std::uint32_t end, std::uint32_t room) {
+        if (room == 0) return;
+        const std::uint32_t nr = end - mid;
+        if (room < nr)
+            std::copy(refs + mid, refs + mid + room, refs + end);
+        else
+            std::copy_backward(refs + mid, refs + end, refs + end + room);
+    }
+
+    Result build(int which, std::uint32_t begin, std::uint32_t end, std::uint32_t cap,
+                 const Info& info, std::uint32_t slot, std::uint32_t desc, int depth) {
         const std::uint32_t n = end - begin;
         const bool single_kind = info.single_kind();
         if (n == 1 || (single_kind && n <= std::uint32_t(min_leaf)))
@@ -353,10 +484,14 @@ struct Builder {
 
         Info left, right;
         std::uint32_t mid = 0;
+        // The right child's range [right_begin, right_end): after mid, past the left child's
+        // room, and longer than end - mid by the duplicates of a spatial split.
+        std::uint32_t right_begin = 0, right_end = 0;
         int axis = 0;
         bool found = false;
         if (depth < kMedianDepth)
-            found = sah_split(which, begin, end, info, left, right, mid, axis);
+            found = sah_split(which, begin, end, cap, info, left, right, mid, right_begin,
+                              right_end, axis, spatial);
         if (!found) {
             if (single_kind && n <= std::uint32_t(max_leaf))
                 return leaf(which, begin, end, info, slot, depth);
@@ -378,17 +513,24 @@ struct Builder {
             }
             left = info_of(refs + begin, mid - begin);
             right = info_of(refs + mid, end - mid);
+            const std::uint32_t room = left_room(begin, mid, end, cap);
+            move_right(refs, mid, end, room);
+            right_begin = mid + room, right_end = end + room;
         }
         slots[slot] = Node::inner(to_aabb(info.lo, info.hi), desc, axis);
-        const std::uint32_t right_desc = desc + 2 * (mid - begin);
+        const std::uint32_t right_desc = desc + 2 * (right_begin - begin);
         Result l, r;
+        auto build_left = [&] {
+            l = build(which, begin, mid, right_begin, left, desc, desc + 2, depth + 1);
+        };
+        auto build_right = [&] {
+            r = build(which, right_begin, right_end, cap, right, desc + 1, right_desc, depth + 1);
+        };
         if (n > std::uint32_t(config.parallel_threshold)) {
-            tbb::parallel_invoke(
-                [&] { l = build(which, begin, mid, left, desc, desc + 2, depth + 1); },
-                [&] { r = build(which, mid, end, right, desc + 1, right_desc, depth + 1); });
+            tbb::parallel_invoke(build_left, build_right);
         } else {
-            l = build(which, begin, mid, left, desc, desc + 2, depth + 1);
-            r = build(which, mid, end, right, desc + 1, right_desc, depth + 1);
+            build_left();
+            build_right();
         }
         return {std::max(l.depth, r.depth), 1 + l.nodes + r.nodes};
     }
@@ -397,9 +539,12 @@ struct Builder {
     /// allowed) or when the centroids do not spread (then the caller splits by kind or at the
     /// median). A large node's partition moves its range to the other buffer (`which` flips).
     /// Kept out of line so that the bins are not on the stack of every level of the recursion.
+    /// With try_spatial (and room left), a spatial split is tried where the object split's
+    /// children overlap, and taken when its SAH is lower (Stich et al. 2009, section 4).
     [[gnu::noinline]] bool sah_split(int& which, std::uint32_t begin, std::uint32_t end,
-                                     const Info& info, Info& left, Info& right, std::uint32_t& mid,
-                                     int& axis) {
+                                     std::uint32_t cap, const Info& info, Info& left, Info& right,
+                                     std::uint32_t& mid, std::uint32_t& right_begin,
+                                     std::uint32_t& right_end, int& axis, bool try_spatial) {
         const std::uint32_t n = end - begin;
         const BinMap map(info, bins);
         Ref* refs = buffer[which] + begin;
@@ -430,29 +575,115 @@ struct Builder {
         const Split s = best_split(total, map);
         if (s.axis < 0) return false;
         const float area = half_area(info.lo, info.hi);
-        const float split_cost = config.traversal_cost + (area > 0.0f ? s.cost / area : float(n));
+        SpatialSplit spatial_split;
+        if (try_spatial && !parallel && cap > end && (info.kinds & kTriangleBit)) {
+            const float overlap =
+                to_aabb(s.llo, s.lhi).intersect(to_aabb(s.rlo, s.rhi)).half_area();
+            // A node whose float area overflows to inf tries none (overlap < 0.1 * inf).
+            if (overlap >= kOverlapOfNode * area && overlap >= kOverlapOfRoot * root_area) {
+                const SpatialSplit found = spatial_find(refs, n, info, triangles);
+                if (found.cost < s.cost && found.left + found.right - n <= cap - end)
+                    spatial_split = found;
+            }
+        }
+        const float best_cost = std::min(s.cost, spatial_split.cost);
+        const float split_cost =
+            config.traversal_cost + (area > 0.0f ? best_cost / area : float(n));
         if (info.single_kind() && n <= std::uint32_t(max_leaf) && float(n) <= split_cost)
             return false;
+        if (spatial_split.axis >= 0) {
+            if (spatial_partition(which, begin, end, cap, spatial_split, left, right, mid,
+                                  right_begin, right_end)) {
+                axis = spatial_split.axis;
+                return true;
+            }
+            // Clipping put every reference on one side: split by objects, over the clipped
+            // (tighter, so still conservative) boxes the attempt left behind.
+            const Info clipped = info_of(buffer[which] + begin, n);
+            return sah_split(which, begin, end, cap, clipped, left, right, mid, right_begin,
+                             right_end, axis, false);
+        }
         axis = s.axis;
         mid = begin + s.left_count;
+        const std::uint32_t room = left_room(begin, mid, end, cap);
         if (parallel) {
-            partition_parallel(refs, buffer[1 - which] + begin, n, map, s, block_bins, left, right);
+            partition_parallel(refs, buffer[1 - which] + begin, n, map, s, block_bins, room, left,
+                               right);
             which = 1 - which;
         } else {
             partition(refs, n, map, s, left, right);
+            move_right(buffer[which], mid, end, room);
         }
+        right_begin = mid + room, right_end = end + room;
         left.lo = s.llo, left.hi = s.lhi, right.lo = s.rlo, right.hi = s.rhi;
+        return true;
+    }
+
+    /// Applies a spatial split to [begin, end): each triangle crossing the plane becomes its
+    /// part on the left (in place) and its part on the right (appended), each with the bounds of
+    /// the triangle clipped to the reference's box cut by the plane (clip_triangle), while room
+    /// is left; the rest go by centroid. False, with the references all kept (maybe with tighter
+    /// boxes), when one side would be empty.
+    bool spatial_partition(int which, std::uint32_t begin, std::uint32_t end, std::uint32_t cap,
+                           const SpatialSplit& split, Info& left, Info& right, std::uint32_t& mid,
+                           std::uint32_t& right_begin, std::uint32_t& right_end) {
+        Ref* refs = buffer[which];
+        const int k = split.axis;
+        const float pos = split.pos;
+        std::vector<Ref> right_refs;
+        right_refs.reserve(split.right);
+        std::uint32_t room = cap - end;
+        std::uint32_t w = begin;
+        for (std::uint32_t i = begin; i < end; ++i) {
+            const Ref r = refs[i];
+            if (kind_bit(r) == kTriangleBit && r.lo[k] < pos && r.hi[k] > pos &&
+                index_of(r) < triangles.size()) {
+                const TriangleInput& t = triangles[index_of(r)];
+                AABB lbox = box_of(r), rbox = lbox;
+                lbox.hi[k] = pos, rbox.lo[k] = pos;
+                const AABB l = clip_triangle(t.v0, t.v1, t.v2, lbox);
+                const AABB rr = clip_triangle(t.v0, t.v1, t.v2, rbox);
+                const bool in_left = !l.is_empty(), in_right = !rr.is_empty();
+                if (in_left && in_right && room > 0) {
+                    refs[w++] = with_box(r, l);
+                    right_refs.push_back(with_box(r, rr));
+                    --room;
+                    continue;
+                }
+                if (in_left != in_right) {
+                    if (in_left)
+                        refs[w++] = with_box(r, l);
+                    else
+                        right_refs.push_back(with_box(r, rr));
+                    continue;
+                }
+            }
+            if (0.5f * (r.lo[k] + r.hi[k]) < pos)
+                refs[w++] = r;
+            else
+                right_refs.push_back(r);
+        }
+        std::copy(right_refs.begin(), right_refs.end(), refs + w);
+        if (w == begin || right_refs.empty()) return false;
+        mid = w;
+        const std::uint32_t grown = w + std::uint32_t(right_refs.size());
+        left = info_of(refs + begin, mid - begin);
+        right = info_of(refs + mid, grown - mid);
+        const std::uint32_t share = left_room(begin, mid, grown, cap);
+        move_right(refs, mid, grown, share);
+        right_begin = mid + share, right_end = grown + share;
         return true;
     }
 
     /// Stable scatter of src[0, n) into dst: each block's share of either side is known from its
     /// own bins, so every block writes its own slice.
+    /// The right side starts `room` after the left one ends (the left child's room).
     static void partition_parallel(const Ref* src, Ref* dst, std::uint32_t n, const BinMap& map,
-                                   const Split& s, const std::vector<Bins>& block_bins, Info& left,
-                                   Info& right) {
+                                   const Split& s, const std::vector<Bins>& block_bins,
+                                   std::uint32_t room, Info& left, Info& right) {
         const std::size_t blocks = block_bins.size();
         std::vector<std::uint32_t> left_at(blocks), right_at(blocks);
-        std::uint32_t l = 0, r = s.left_count;
+        std::uint32_t l = 0, r = s.left_count + room;
         for (std::size_t b = 0; b < blocks; ++b) {
             std::uint32_t in_left = 0;
             for (int i = 0; i <= s.bin; ++i) in_left += block_bins[b].count[s.axis][i];
@@ -481,8 +712,11 @@ struct Builder {
 };
 
 /// Copies the used slots into tree.nodes in depth-first order, children allocated as a parent
-/// is visited: sibling pairs adjacent, a subtree's pairs after its parent's.
-void compact(const Node* slots, std::uint32_t count, Tree& tree) {
+/// is visited: sibling pairs adjacent, a subtree's pairs after its parent's. With `leaf_refs`
+/// (the leaves' positions have gaps, the room spatial splits did not use), the leaves'
+/// references are also copied into tree.order in that order and the leaves pointed at them.
+void compact(const Node* slots, std::uint32_t count, Tree& tree,
+             const PrimRef* leaf_refs = nullptr) {
     tree.nodes.reserve(count);
     advise_huge_pages(tree.nodes.data(), count * sizeof(Node));
     tree.nodes.resize(count);
@@ -502,14 +736,25 @@ void compact(const Node* slots, std::uint32_t count, Tree& tree) {
             // Right pushed first: the left subtree is laid out before the right one.
             stack.push_back({child_slot + 1, node.first + 1});
             stack.push_back({child_slot, node.first});
+        } else if (leaf_refs) {
+            const PrimRef* first = leaf_refs + node.first;
+            node.first = std::uint32_t(tree.order.size());
+            tree.order.insert(tree.order.end(), first, first + node.count());
         }
         tree.nodes[it.index] = node;
     }
 }
 
+double root_half_area(const AABB& b) {
+    const double x = double(b.hi.x) - b.lo.x, y = double(b.hi.y) - b.lo.y,
+                 z = double(b.hi.z) - b.lo.z;
+    return x * y + y * z + z * x;
+}
+
 } // namespace
 
-Tree build_tree(std::vector<PrimRef> refs, const Config& config) {
+Tree build_tree(std::vector<PrimRef> refs, const Config& config,
+                std::span<const TriangleInput> triangles) {
     std::erase_if(refs, [](const PrimRef& r) {
         return r.bounds.is_empty() || !std::isfinite(r.bounds.lo.x + r.bounds.lo.y + r.bounds.lo.z +
                                                      r.bounds.hi.x + r.bounds.hi.y + r.bounds.hi.z);
@@ -517,10 +762,15 @@ Tree build_tree(std::vector<PrimRef> refs, const Config& config) {
     Tree tree;
     if (refs.empty()) return tree;
     const auto n = std::uint32_t(refs.size());
+    // Room for the duplicates of spatial splits: at most the budget's share of n more.
+    const bool spatial = config.spatial_splits && !triangles.empty();
+    const double budget = spatial ? std::clamp(double(config.spatial_split_budget), 0.0, 4.0) : 0;
+    const auto cap = std::uint32_t(
+        std::min(double(n) + std::floor(budget * double(n)), double(std::uint32_t(1) << 31)));
 
-    Buffer<Ref> work(n);
+    Buffer<Ref> work(cap);
     std::optional<Buffer<Ref>> scratch;
-    if (n > kParallelSize) scratch.emplace(n);
+    if (n > kParallelSize) scratch.emplace(cap);
     std::vector<Info> block_info(block_count(n));
     tbb::parallel_for(std::uint32_t(0), std::uint32_t(block_info.size()), [&](std::uint32_t b) {
         const std::uint32_t first = b * kBlock, last = std::min(n, first + kBlock);
@@ -537,18 +787,31 @@ Tree build_tree(std::vector<PrimRef> refs, const Config& config) {
     for (const Info& b : block_info) root.merge(b);
 
     // Leaves hold at most 255 primitives (8 bits of meta): enforced through max_leaf_size.
-    Buffer<Node> slots(2 * std::size_t(n) - 1);
+    Buffer<Node> slots(2 * std::size_t(cap) - 1);
+    // Without room every position holds a reference and the leaves write the input's vector.
+    std::optional<Buffer<PrimRef>> leaf_refs;
+    if (cap > n) leaf_refs.emplace(cap);
     Builder builder{config,
                     std::clamp(config.bins, 2, kMaxBins),
                     std::clamp(config.max_leaf_size, 1, 255),
                     std::max(1, config.min_leaf_size),
                     {work.get(), scratch ? scratch->get() : nullptr},
                     slots.get(),
-                    refs.data()};
-    const Builder::Result result = builder.build(0, 0, n, root, 0, 1, 1);
-    tree.order = std::move(refs);
+                    leaf_refs ? leaf_refs->get() : refs.data(),
+                    triangles,
+                    cap > n,
+                    root_half_area(to_aabb(root.lo, root.hi))};
+    const Builder::Result result = builder.build(0, 0, n, cap, root, 0, 1, 1);
+    tree.primitives = n;
     tree.depth = result.depth;
-    compact(slots.get(), result.nodes, tree);
+    if (cap > n) {
+        refs = {};
+        tree.order.reserve(cap);
+        compact(slots.get(), result.nodes, tree, leaf_refs->get());
+    } else {
+        tree.order = std::move(refs);
+        compact(slots.get(), result.nodes, tree);
+    }
     return tree;
 }
 

@@ -2,11 +2,13 @@
 // The binned SAH builder: primitive bounds in, a flat tree of Nodes and a primitive order out.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/bvh/build_report.h"
 #include "core/bvh/config.h"
 #include "core/bvh/node.h"
+#include "core/geometry/shapes.h"
 
 namespace pips::bvh {
 
@@ -19,8 +21,12 @@ struct PrimRef {
 };
 
 struct Tree {
-    std::vector<Node> nodes;    ///< nodes[0] is the root (a leaf when there is one primitive)
-    std::vector<PrimRef> order; ///< primitives in leaf order; a leaf's `first` indexes this
+    std::vector<Node> nodes; ///< nodes[0] is the root (a leaf when there is one primitive)
+    /// References in leaf order; a leaf's `first` indexes this. With spatial splits a
+    /// triangle may have several references (in different leaves), each with the bounds of its
+    /// part of the triangle.
+    std::vector<PrimRef> order;
+    std::size_t primitives = 0; ///< input primitives kept (order.size() minus the duplicates)
     int depth = 0;
 };
 
@@ -28,8 +34,11 @@ struct Tree {
 /// primitive and at most config.max_leaf_size of them; past depth 100 nodes are split at the
 /// median so traversal stacks stay bounded (kMaxDepth). Deterministic: the same input gives the
 /// same tree for any thread count. Primitives with empty or NaN bounds are dropped. An empty
-/// input gives an empty tree (no nodes).
-Tree build_tree(std::vector<PrimRef> refs, const Config& config);
+/// input gives an empty tree (no nodes). With config.spatial_splits, triangle references
+/// (kind triangle, index into `triangles`) may be split by planes into several references, at
+/// most config.spatial_split_budget times the input count more in all.
+Tree build_tree(std::vector<PrimRef> refs, const Config& config,
+                std::span<const TriangleInput> triangles = {});
 
 /// Expected cost of a ray through the tree in primitive tests: the SAH of the final tree.
 double sah_cost(const Tree& tree, const Config& config);

@@ -22,6 +22,13 @@ struct Config {
     /// of the packet's bounding frustum, or the binary tree with every lane tested at every node.
     /// Wide is the default; binary is kept to measure the choice (docs/bvh.md).
     bool wide_packets = true;
+    /// Spatial splits (Stich, Friedrich and Dietrich, "Spatial Splits in Bounding Volume
+    /// Hierarchies", HPG 2009): where the best object split's children overlap, triangles may
+    /// also be cut by a plane, each side keeping the bounds of its part (docs/bvh.md).
+    bool spatial_splits = false;
+    /// Extra references spatial splits may make, as a fraction of the input primitives: 0.2
+    /// allows 1.2x, Embree's default (max_spatial_split_replications).
+    float spatial_split_budget = 0.2f;
 };
 
 } // namespace pips::bvh

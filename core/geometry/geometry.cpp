@@ -680,6 +680,9 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         b.extend(t.v1).extend(t.v2);
         refs.push_back({b, PrimKind::triangle, std::uint32_t(i)});
     }
+    // Triangles kept: a spatial split may store one in several leaves (triangle_count counts it
+    // once).
+    const std::size_t triangles_kept = refs.size();
     auto shape_bounds = [](const Affine& m, const Vec3& half) {
         return transform_bounds(m, AABB{-half, half});
     };
@@ -702,13 +705,15 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         if (!input.csg[i].nodes().empty())
             refs.push_back({input.csg[i].bounds(), PrimKind::csg, std::uint32_t(i)});
 
-    bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
-    // Sized once: growing nine arrays by push_back costs page faults and copies.
-    const std::size_t n_tri = input.triangles.size() + kLeafLanes;
+    bvh::Tree tree = bvh::build_tree(std::move(refs), d.config, input.triangles);
+    // Sized once: growing nine arrays by push_back costs page faults and copies. Triangle
+    // references: the kept triangles plus the duplicates of spatial splits (only triangles are
+    // split, so every duplicate is one).
+    const std::size_t tri_refs = triangles_kept + (tree.order.size() - tree.primitives);
     for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
-        a->reserve(n_tri);
-    d.triangle_id.reserve(input.triangles.size());
-    d.normal.reserve(input.triangles.size());
+        a->reserve(tri_refs + kLeafLanes);
+    d.triangle_id.reserve(tri_refs);
+    d.normal.reserve(tri_refs);
     // Lay the primitives out in leaf order, per kind, and point each leaf at its kind array.
     for (bvh::Node& n : tree.nodes) {
         if (!n.is_leaf()) continue;
@@ -751,7 +756,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
             }
         }
     }
-    d.triangles = d.triangle_id.size();
+    d.triangles = triangles_kept;
     d.shape_total = d.shapes[0].size() + d.shapes[1].size() + d.shapes[2].size();
     // Padding so that a leaf's 8-lane loads stay inside the arrays (masked lanes read zeros).
     for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
@@ -767,6 +772,9 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
             if (n.is_leaf()) ++report->leaves, in_leaves += std::size_t(n.count());
         report->depth = tree.depth;
         report->mean_leaf_size = report->leaves ? double(in_leaves) / double(report->leaves) : 0;
+        report->primitives = tree.primitives;
+        report->references = tree.order.size();
+        report->duplicates = tree.order.size() - tree.primitives;
     }
     d.nodes = std::move(tree.nodes);
     if (d.config.wide_single_rays || d.config.wide_packets) d.wide = bvh::collapse_wide(d.nodes);
