@@ -9,6 +9,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bvh_config.h"
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/trace_check.h"
@@ -21,7 +22,7 @@ void build_pips(benchmark::State& state, std::string_view scene) {
     const CardPile& pile = cached_card_pile(scene);
     bvh::BuildReport report;
     {
-        const Geometry check = Geometry::build(pile.input, {}, &report);
+        const Geometry check = Geometry::build(pile.input, bvh_config(), &report);
         if (check.triangle_count() != pile.input.triangles.size() ||
             !bounds_match(check.bounds(), triangle_bounds(pile.input)) || report.leaves == 0) {
             state.SkipWithError("Geometry::build lost triangles or bounds");
@@ -30,7 +31,7 @@ void build_pips(benchmark::State& state, std::string_view scene) {
     }
     Geometry geometry;
     for (auto _ : state) {
-        geometry = Geometry::build(pile.input);
+        geometry = Geometry::build(pile.input, bvh_config());
         state.PauseTiming(); // the tree's destruction is not part of the build
         geometry = Geometry();
         state.ResumeTiming();
@@ -41,6 +42,8 @@ void build_pips(benchmark::State& state, std::string_view scene) {
     state.counters["leaves"] = double(report.leaves);
     state.counters["depth"] = report.depth;
     state.counters["mean_leaf_size"] = report.mean_leaf_size;
+    state.counters["references"] = double(report.references);
+    state.counters["duplicates"] = double(report.duplicates);
 }
 
 #if defined(PIPS_HAVE_EMBREE)

@@ -4,6 +4,8 @@
 //                        a --benchmark_filter only the mesh benchmarks run.
 //   --write-obj PILE F   writes card pile PILE (cards7, cards7_fine) as OBJ file F, cards only
 //                        (not the table), and exits: a mesh to try --mesh on.
+//   --spatial-splits=on|off  pips' BVHs with or without spatial splits (bvh::Config); the
+//                        default is bvh::Config's (bench/bvh_config.h).
 
 #include <cstdio>
 #include <exception>
@@ -13,6 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bvh_config.h"
 #include "bench/card_pile.h"
 #include "bench/mesh_scene.h"
 #include "bench/trace_bench.h"
@@ -39,6 +42,14 @@ int main(int argc, char** argv) {
                     obj = argv[++i];
                 }
                 continue;
+            }
+            if (a == "--spatial-splits=on" || a == "--spatial-splits=off") {
+                pips::bench::bvh_config().spatial_splits = a.ends_with("on");
+                continue;
+            }
+            if (a.rfind("--spatial-splits", 0) == 0) {
+                std::fprintf(stderr, "pips_bench: %s: use --spatial-splits=on or =off\n", argv[i]);
+                return 2;
             }
             if (a.rfind("--mesh=", 0) == 0) {
                 meshes.push_back(std::string(a.substr(7)));

@@ -34,6 +34,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "bench/bvh_config.h"
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/ray_sets.h"
@@ -97,7 +98,7 @@ void prepare_trace(SweepScene& s) {
     if (s.traced) return;
     const CardPile& pile = s.pile;
     auto start = std::chrono::steady_clock::now();
-    s.geometry = Geometry::build(pile.input);
+    s.geometry = Geometry::build(pile.input, bvh_config());
     s.pips_build_ms = ms_since(start);
 #if defined(PIPS_HAVE_EMBREE)
     start = std::chrono::steady_clock::now();
@@ -212,7 +213,7 @@ void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
     if (!embree) {
         bvh::BuildReport report;
         {
-            const Geometry check = Geometry::build(input, {}, &report);
+            const Geometry check = Geometry::build(input, bvh_config(), &report);
             if (check.triangle_count() != input.triangles.size() ||
                 !bounds_match(check.bounds(), triangle_bounds(input)) || report.leaves == 0) {
                 state.SkipWithError("Geometry::build lost triangles or bounds");
@@ -222,7 +223,7 @@ void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
         Geometry geometry;
         for (auto _ : state) {
             const auto start = std::chrono::steady_clock::now();
-            geometry = Geometry::build(input);
+            geometry = Geometry::build(input, bvh_config());
             build_ms += ms_since(start);
             state.PauseTiming(); // the tree's destruction is not part of the build
             geometry = Geometry();
@@ -230,6 +231,7 @@ void build_benchmark(benchmark::State& state, Cells cells, bool embree) {
         }
         state.counters["sah_cost"] = report.sah_cost;
         state.counters["depth"] = report.depth;
+        state.counters["duplicates"] = double(report.duplicates);
     } else {
 #if defined(PIPS_HAVE_EMBREE)
         try {

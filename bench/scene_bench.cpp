@@ -26,6 +26,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include "bench/bvh_config.h"
 #include "bench/embree_baseline.h"
 #include "bench/trace_check.h"
 #include "core/render/ray_log.h"
@@ -92,7 +93,9 @@ std::unique_ptr<SceneData> make_scene(const std::string& name) {
     auto s = std::make_unique<SceneData>();
     WorldInput wi = scene::compile_world_input(scene::seed_scene(name, scene::texture_dir()));
     s->input = wi.geometry;
-    s->world = build_world(std::move(wi));
+    // The world's BVH with the benchmark's settings (--spatial-splits): the same answers, so
+    // the same recorded rays, either way.
+    s->world = build_world(std::move(wi), bvh_config());
 #if defined(PIPS_HAVE_EMBREE)
     s->embree = std::make_unique<EmbreeScene>(s->input);
 #endif
@@ -287,7 +290,7 @@ void build_pips(benchmark::State& state, const std::string& name) {
     }
     bvh::BuildReport report;
     {
-        const Geometry check = Geometry::build(s->input, {}, &report);
+        const Geometry check = Geometry::build(s->input, bvh_config(), &report);
         // shape_count: spheres, cylinders and boxes (CSG trees are counted by their leaves).
         const std::size_t shapes =
             s->input.spheres.size() + s->input.cylinders.size() + s->input.boxes.size();
@@ -299,7 +302,7 @@ void build_pips(benchmark::State& state, const std::string& name) {
     }
     Geometry geometry;
     for (auto _ : state) {
-        geometry = Geometry::build(s->input);
+        geometry = Geometry::build(s->input, bvh_config());
         state.PauseTiming(); // the tree's destruction is not part of the build
         geometry = Geometry();
         state.ResumeTiming();
@@ -310,6 +313,7 @@ void build_pips(benchmark::State& state, const std::string& name) {
     state.counters["sah_cost"] = report.sah_cost;
     state.counters["nodes"] = double(report.nodes);
     state.counters["leaves"] = double(report.leaves);
+    state.counters["duplicates"] = double(report.duplicates);
     state.counters["depth"] = report.depth;
 }
 

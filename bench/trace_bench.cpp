@@ -23,6 +23,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bvh_config.h"
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/mesh_scene.h"
@@ -100,7 +101,7 @@ std::unique_ptr<TraceScene> make_trace_scene(std::string_view key) {
     auto s = std::make_unique<TraceScene>();
     const TraceSource source = source_of(key);
     const GeometryInput& input = *source.input;
-    s->geometry = Geometry::build(input);
+    s->geometry = Geometry::build(input, bvh_config());
 #if defined(PIPS_HAVE_EMBREE)
     s->embree = std::make_unique<EmbreeScene>(input.triangles);
 #endif
