@@ -327,6 +327,34 @@ struct Buffer {
     T* get() const { return data.get(); }
 };
 
+/// split_triangle of core/bvh/clip.h in SSE rows, for the binning's many cuts: the bounds of
+/// triangle v on each side of x[axis] = pos, cut to the reference's box (lo, hi). The vertices'
+/// coordinates are below 1e30 in magnitude (the caller's check), so the edges' differences stay
+/// finite in float. The box is taken by value: the caller passes its outputs' old values.
+inline void split_rows(const F4 v[3], int axis, float pos, const F4 lo, const F4 hi, F4& llo,
+                       F4& lhi, F4& rlo, F4& rhi) {
+    llo = rlo = empty_lo(), lhi = rhi = empty_hi();
+    alignas(16) float c[3][4];
+    for (int i = 0; i < 3; ++i) v[i].store_aligned(c[i]);
+    const F4 plane(pos);
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3;
+        const float p = c[i][axis], q = c[j][axis];
+        if (p <= pos) llo = xsimd::min(llo, v[i]), lhi = xsimd::max(lhi, v[i]);
+        if (p >= pos) rlo = xsimd::min(rlo, v[i]), rhi = xsimd::max(rhi, v[i]);
+        if ((p < pos && q > pos) || (p > pos && q < pos)) {
+            const F4 x = v[i] + (v[j] - v[i]) * F4((pos - p) / (q - p));
+            llo = xsimd::min(llo, x), lhi = xsimd::max(lhi, x);
+            rlo = xsimd::min(rlo, x), rhi = xsimd::max(rhi, x);
+        }
+    }
+    alignas(16) float at_axis[4] = {0, 0, 0, 0};
+    at_axis[axis] = 1.0f;
+    const auto on_axis = F4::load_aligned(at_axis) != F4(0.0f);
+    llo = xsimd::max(llo, lo), lhi = xsimd::min(lhi, xsimd::select(on_axis, plane, hi));
+    rlo = xsimd::max(rlo, xsimd::select(on_axis, plane, lo)), rhi = xsimd::min(rhi, hi);
+}
+
 /// The cheapest spatial split of a node: triangles crossing the plane x[axis] = pos are cut in
 /// two, the other references go by their centroid.
 struct SpatialSplit {
@@ -344,42 +372,78 @@ struct SpatialSplit {
 SpatialSplit spatial_find(const Ref* refs, std::uint32_t n, const Info& info,
                           std::span<const TriangleInput> triangles) {
     const AABB node = to_aabb(info.lo, info.hi);
-    AABB box[3][kSpatialBins];
+    // Bin bounds as rows and bin indices of all three axes at once, as the object binning does:
+    // most references lie in one slab per axis and cost one min and one max, only those that
+    // cross a boundary are cut.
+    F4 lo[3][kSpatialBins], hi[3][kSpatialBins];
     std::uint32_t enter[3][kSpatialBins] = {}, leave[3][kSpatialBins] = {};
+    for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < kSpatialBins; ++j) lo[k][j] = empty_lo(), hi[k][j] = empty_hi();
+    alignas(16) float o[4] = {node.lo.x, node.lo.y, node.lo.z, 0.0f}, sc[4] = {0, 0, 0, 0};
     float scale[3];
     for (int k = 0; k < 3; ++k) {
         const float extent = node.hi[k] - node.lo[k];
-        scale[k] = extent > 0.0f ? float(kSpatialBins) * (1.0f - 1e-6f) / extent : 0.0f;
+        scale[k] = sc[k] = extent > 0.0f ? float(kSpatialBins) * (1.0f - 1e-6f) / extent : 0.0f;
     }
-    auto bin_of = [&](int k, float x) {
-        return std::clamp(int((x - node.lo[k]) * scale[k]), 0, kSpatialBins - 1);
+    const F4 origin = F4::load_aligned(o), scale4 = F4::load_aligned(sc);
+    const I4 last_bin(kSpatialBins - 1);
+    auto bins_of = [&](const F4& x, std::int32_t* b) {
+        xsimd::max(xsimd::min(xsimd::to_int((x - origin) * scale4), last_bin), I4(0))
+            .store_aligned(b);
     };
     auto plane = [&](int k, int b) {
         return node.lo[k] + (node.hi[k] - node.lo[k]) * (float(b) / float(kSpatialBins));
     };
+    auto add = [&](int k, int b, const F4& l, const F4& h) {
+        lo[k][b] = xsimd::min(lo[k][b], l), hi[k][b] = xsimd::max(hi[k][b], h);
+    };
+    auto row = [](const Vec3& p) {
+        alignas(16) const float r[4] = {p.x, p.y, p.z, 0.0f};
+        return F4::load_aligned(r);
+    };
+    // Boxes reaching past 1e30 take the double-precision cut (clip.h).
+    auto huge = [](const F4& l, const F4& h) {
+        return xsimd::any(xsimd::max(xsimd::abs(l), xsimd::abs(h)) > F4(1e30f));
+    };
     for (std::uint32_t i = 0; i < n; ++i) {
         const Ref& r = refs[i];
-        const AABB b = box_of(r);
+        const F4 l = load_row(r.lo), h = load_row(r.hi);
+        alignas(16) std::int32_t first[4], last[4];
+        bins_of(l, first), bins_of(h, last);
         const bool splittable = kind_bit(r) == kTriangleBit && index_of(r) < triangles.size();
+        if (!splittable) bins_of(centroid(l, h), first);
         for (int k = 0; k < 3; ++k) {
             if (scale[k] == 0.0f) continue;
-            const int first = bin_of(k, b.lo[k]), last = bin_of(k, b.hi[k]);
-            if (first == last || !splittable) {
-                const int c = splittable ? first : bin_of(k, 0.5f * (b.lo[k] + b.hi[k]));
-                box[k][c].extend(b);
-                ++enter[k][c], ++leave[k][c];
+            if (!splittable || first[k] == last[k]) {
+                add(k, first[k], l, h);
+                ++enter[k][first[k]], ++leave[k][first[k]];
                 continue;
             }
             const TriangleInput& t = triangles[index_of(r)];
-            AABB rest = b;
-            for (int j = first; j < last; ++j) {
-                const AABB cut = rest;
-                AABB piece;
-                split_triangle(t.v0, t.v1, t.v2, k, plane(k, j + 1), cut, piece, rest);
-                box[k][j].extend(piece);
+            if (!huge(l, h)) {
+                alignas(16) const float vf[3][4] = {{t.v0.x, t.v0.y, t.v0.z, 0.0f},
+                                                    {t.v1.x, t.v1.y, t.v1.z, 0.0f},
+                                                    {t.v2.x, t.v2.y, t.v2.z, 0.0f}};
+                const F4 v[3] = {F4::load_aligned(vf[0]), F4::load_aligned(vf[1]),
+                                 F4::load_aligned(vf[2])};
+                F4 rest_lo = l, rest_hi = h;
+                for (int j = first[k]; j < last[k]; ++j) {
+                    F4 plo, phi;
+                    split_rows(v, k, plane(k, j + 1), rest_lo, rest_hi, plo, phi, rest_lo, rest_hi);
+                    add(k, j, plo, phi); // an empty piece (lo > hi) changes no bin
+                }
+                add(k, last[k], rest_lo, rest_hi);
+            } else {
+                AABB rest = box_of(r);
+                for (int j = first[k]; j < last[k]; ++j) {
+                    const AABB cut = rest;
+                    AABB piece;
+                    split_triangle(t.v0, t.v1, t.v2, k, plane(k, j + 1), cut, piece, rest);
+                    if (!piece.is_empty()) add(k, j, row(piece.lo), row(piece.hi));
+                }
+                if (!rest.is_empty()) add(k, last[k], row(rest.lo), row(rest.hi));
             }
-            box[k][last].extend(rest);
-            ++enter[k][first], ++leave[k][last];
+            ++enter[k][first[k]], ++leave[k][last[k]];
         }
     }
     SpatialSplit best;
@@ -387,21 +451,21 @@ SpatialSplit spatial_find(const Ref* refs, std::uint32_t n, const Info& info,
         if (scale[k] == 0.0f) continue;
         float right_area[kSpatialBins];
         std::uint32_t right_count[kSpatialBins];
-        AABB acc;
+        F4 acc_lo = empty_lo(), acc_hi = empty_hi();
         std::uint32_t count = 0;
         for (int j = kSpatialBins - 1; j > 0; --j) {
-            acc.extend(box[k][j]);
+            acc_lo = xsimd::min(acc_lo, lo[k][j]), acc_hi = xsimd::max(acc_hi, hi[k][j]);
             count += leave[k][j];
-            right_area[j] = acc.half_area(), right_count[j] = count;
+            right_area[j] = count ? half_area(acc_lo, acc_hi) : 0.0f, right_count[j] = count;
         }
-        acc = AABB::empty();
+        acc_lo = empty_lo(), acc_hi = empty_hi();
         count = 0;
         for (int j = 1; j < kSpatialBins; ++j) {
-            acc.extend(box[k][j - 1]);
+            acc_lo = xsimd::min(acc_lo, lo[k][j - 1]), acc_hi = xsimd::max(acc_hi, hi[k][j - 1]);
             count += enter[k][j - 1];
             if (count == 0 || right_count[j] == 0) continue;
             const float cost =
-                acc.half_area() * float(count) + right_area[j] * float(right_count[j]);
+                half_area(acc_lo, acc_hi) * float(count) + right_area[j] * float(right_count[j]);
             if (cost < best.cost) {
                 best.axis = k, best.pos = plane(k, j), best.cost = cost;
                 best.left = count, best.right = right_count[j];

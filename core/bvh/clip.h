@@ -101,29 +101,36 @@ inline AABB clip_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const AAB
 /// The bounds of triangle (a, b, c) on either side of the plane x[axis] = pos, each cut to
 /// `box` (the bounds the reference had): the estimate the spatial binning uses (Embree's
 /// splitter does the same, kernels/builders/splitter.h). Three edges instead of a polygon clip;
-/// the final references come from clip_triangle, which is tighter.
+/// the final references come from clip_triangle, which is tighter. The binning calls this for
+/// every slab boundary a reference crosses, so it keeps to std::min and std::max (fmin and fmax,
+/// which AABB uses for NaN's sake, are library calls here; the vertices are finite).
 inline void split_triangle(const Vec3& a, const Vec3& b, const Vec3& c, int axis, float pos,
                            const AABB& box, AABB& left, AABB& right) {
-    left = right = AABB::empty();
-    const Vec3* v[3] = {&a, &b, &c};
+    float llo[3] = {kInf, kInf, kInf}, lhi[3] = {-kInf, -kInf, -kInf};
+    float rlo[3] = {kInf, kInf, kInf}, rhi[3] = {-kInf, -kInf, -kInf};
+    auto add = [](float* lo, float* hi, const float* p) {
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    };
+    const float v[3][3] = {{a.x, a.y, a.z}, {b.x, b.y, b.z}, {c.x, c.y, c.z}};
     for (int i = 0; i < 3; ++i) {
-        const Vec3& p = *v[i];
-        const Vec3& q = *v[(i + 1) % 3];
-        if (p[axis] <= pos) left.extend(p);
-        if (p[axis] >= pos) right.extend(p);
+        const float* p = v[i];
+        const float* q = v[(i + 1) % 3];
+        if (p[axis] <= pos) add(llo, lhi, p);
+        if (p[axis] >= pos) add(rlo, rhi, p);
         if ((p[axis] < pos && q[axis] > pos) || (p[axis] > pos && q[axis] < pos)) {
+            // In double: the edge of two coordinates near +-FLT_MAX stays finite.
             const double t = (double(pos) - p[axis]) / (double(q[axis]) - p[axis]);
-            Vec3 x;
+            float x[3];
             for (int k = 0; k < 3; ++k) x[k] = float(p[k] + t * (double(q[k]) - p[k]));
             x[axis] = pos;
-            left.extend(x), right.extend(x);
+            add(llo, lhi, x), add(rlo, rhi, x);
         }
     }
-    AABB left_box = box, right_box = box;
-    left_box.hi[axis] = std::min(box.hi[axis], pos);
-    right_box.lo[axis] = std::max(box.lo[axis], pos);
-    left = left.intersect(left_box);
-    right = right.intersect(right_box);
+    for (int k = 0; k < 3; ++k) {
+        const float lo = box.lo[k], hi = box.hi[k];
+        left.lo[k] = std::max(llo[k], lo), left.hi[k] = std::min(lhi[k], k == axis ? pos : hi);
+        right.lo[k] = std::max(rlo[k], k == axis ? pos : lo), right.hi[k] = std::min(rhi[k], hi);
+    }
 }
 
 } // namespace pips::bvh
