@@ -58,6 +58,7 @@ bool any_hit(RaySet set) {
 /// structures, the ray sets and the reference results.
 struct TraceScene {
     Geometry geometry;
+    bvh::BuildReport build; ///< its tree's SAH cost and duplicates, reported with the rates
 #if defined(PIPS_HAVE_EMBREE)
     std::unique_ptr<EmbreeScene> embree;
 #endif
@@ -101,7 +102,7 @@ std::unique_ptr<TraceScene> make_trace_scene(std::string_view key) {
     auto s = std::make_unique<TraceScene>();
     const TraceSource source = source_of(key);
     const GeometryInput& input = *source.input;
-    s->geometry = Geometry::build(input, bvh_config());
+    s->geometry = Geometry::build(input, bvh_config(), &s->build);
 #if defined(PIPS_HAVE_EMBREE)
     s->embree = std::make_unique<EmbreeScene>(input.triangles);
 #endif
@@ -240,6 +241,8 @@ void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set
         // visits of a whole packet, and active_lane_fraction the mean share of its lanes live.
         const bvh::TraversalStats& t = v->stats;
         if (!is_embree(kernel) && t.rays > 0) {
+            state.counters["sah_cost"] = s->build.sah_cost;
+            state.counters["duplicates"] = double(s->build.duplicates);
             state.counters["nodes_per_ray"] = double(t.node_visits) / double(t.rays);
             state.counters["prims_per_ray"] = double(t.prim_tests) / double(t.rays);
             if (t.packet_steps > 0)
