@@ -20,3 +20,9 @@ if(PIPS_BUILD_TESTS)
     $<TARGET_FILE:pips_bench> ${CMAKE_CURRENT_BINARY_DIR}/mesh_test)
   set_tests_properties(bench_mesh PROPERTIES TIMEOUT 600)
 endif()
+
+# Instruction counts of one trace pass with and without spatial splits (docs/bvh.md):
+# bench/callgrind/spatial_trace.cpp, run under valgrind --tool=callgrind.
+add_executable(pips_spatial_trace ${CMAKE_CURRENT_SOURCE_DIR}/callgrind/spatial_trace.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/card_pile.cpp ${CMAKE_CURRENT_SOURCE_DIR}/ray_sets.cpp)
+target_link_libraries(pips_spatial_trace PRIVATE pips_scene)
