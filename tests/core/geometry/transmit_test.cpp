@@ -52,7 +52,7 @@ Transmission passes() {
 }
 
 /// The oracle: closest hits one after another, each one's pass multiplied, until the end of the
-/// segment or darkness. Sets crossed_plain when a transparent surface outside CSG is crossed.
+/// segment or darkness. Sets crossed_plain when a transparent sphere is crossed.
 Vec3 by_hits(const Geometry& g, const Transmission& pass, Ray r, bool& crossed_plain) {
     Vec3 through{1, 1, 1};
     crossed_plain = false;
@@ -180,6 +180,46 @@ TEST_CASE("geometry: transmit's hard cases", "[geometry][csg][transmit]") {
     // The empty stream.
     g.transmit(RayStream{}, through, redo);
     CHECK(through.empty());
+}
+
+TEST_CASE("geometry: transmit with spatial splits, triangles stored in several leaves",
+          "[geometry][csg][transmit]") {
+    // Long slivers across the die scene make the builder cut triangles; every third sliver is
+    // transparent (its rays are left to the caller, never counted twice), the others opaque.
+    GeometryInput in = scene();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-6.0f, 6.0f), z(0.2f, 4.0f), w(0.02f, 0.1f);
+    for (int i = 0; i < 400; ++i) {
+        const Vec3 a{u(rng), u(rng), z(rng)}, b{u(rng), u(rng), z(rng)};
+        in.triangles.push_back({a, b, b + Vec3{w(rng), w(rng), w(rng)}});
+    }
+    Transmission pass = passes();
+    pass.triangle.resize(in.triangles.size(), Vec3{0, 0, 0});
+    for (std::size_t i = 2; i < in.triangles.size(); i += 3) pass.triangle[i] = {0.5f, 0.5f, 0.5f};
+    bvh::Config split;
+    split.spatial_splits = true;
+    bvh::BuildReport report;
+    Geometry cut = Geometry::build(in, split, &report);
+    Geometry whole = Geometry::build(in);
+    REQUIRE(report.duplicates > 0);
+    cut.set_transmission(pass), whole.set_transmission(pass);
+    const RayStream rays = shadow_rays(rng, 300);
+    std::vector<Vec3> a, b;
+    std::vector<std::uint8_t> redo_a, redo_b;
+    cut.transmit(rays, a, redo_a);
+    whole.transmit(rays, b, redo_b);
+    int compared = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        bool plain = false;
+        const Vec3 want = by_hits(whole, pass, rays.ray(i), plain);
+        if (!redo_a[i]) {
+            ++compared;
+            for (int k = 0; k < 3; ++k) CHECK(a[i][k] == Approx(want[k]).margin(1e-6));
+        }
+        if (!redo_b[i])
+            for (int k = 0; k < 3; ++k) CHECK(b[i][k] == Approx(want[k]).margin(1e-6));
+    }
+    CHECK(compared > 1000);
 }
 
 TEST_CASE("geometry: transmit without a table leaves every ray to the caller",
