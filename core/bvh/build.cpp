@@ -336,11 +336,11 @@ struct Builder {
             PrimRef& p = out[i];
             p.bounds = {{r.lo[0], r.lo[1], r.lo[2]}, {r.hi[0], r.hi[1], r.hi[2]}};
             p.index = std::bit_cast<std::uint32_t>(r.lo[3]);
-            p.kind = PrimKind(std::bit_cast<std::uint32_t>(r.hi[3]));
+            p.kind = std::bit_cast<std::uint32_t>(r.hi[3]);
             p.centroid = p.bounds.centroid();
         }
         slots[slot] = Node::leaf(to_aabb(info.lo, info.hi), begin, int(end - begin),
-                                 PrimKind(std::countr_zero(info.kinds)));
+                                 std::uint32_t(std::countr_zero(info.kinds)));
         return {depth, 1};
     }
 

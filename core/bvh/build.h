@@ -13,7 +13,7 @@ namespace pips::bvh {
 /// One primitive as the builder sees it: its bounds, and who it is.
 struct PrimRef {
     AABB bounds;
-    PrimKind kind;
+    std::uint32_t kind;     ///< below 32 (Node::kind); leaves hold one kind
     std::uint32_t index;    ///< in its kind's input list
     Vec3 centroid{0, 0, 0}; ///< filled in by build_tree
 };
@@ -33,7 +33,5 @@ Tree build_tree(std::vector<PrimRef> refs, const Config& config);
 
 /// Expected cost of a ray through the tree in primitive tests: the SAH of the final tree.
 double sah_cost(const Tree& tree, const Config& config);
-
-inline constexpr int kMaxDepth = 128;
 
 } // namespace pips::bvh

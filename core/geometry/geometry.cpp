@@ -67,6 +67,11 @@ namespace {
 
 using Data = Geometry::Data;
 
+/// A primitive kind as the BVH keeps it: a small tag that leaves do not mix.
+std::uint32_t kind_tag(PrimKind kind) {
+    return std::uint32_t(kind);
+}
+
 int shape_slot(PrimKind k) {
     return int(k) - 1;
 }
@@ -216,7 +221,7 @@ bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::Trav
             continue;
         }
         PIPS_COUNT(prim_tests, std::uint64_t(n.count()));
-        if (leaf_hit1<kAny>(d, n.first, n.count(), n.kind(), ray, tri, hit)) {
+        if (leaf_hit1<kAny>(d, n.first, n.count(), PrimKind(n.kind()), ray, tri, hit)) {
             if constexpr (kAny) return true;
             found = true;
         }
@@ -478,8 +483,8 @@ void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K
             continue;
         }
         PIPS_COUNT(prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
-        if (leaf_packet<K, kAny>(d, n.first, n.count(), n.kind(), rays, tri, m, active, tmax, hit,
-                                 occluded) &&
+        if (leaf_packet<K, kAny>(d, n.first, n.count(), PrimKind(n.kind()), rays, tri, m, active,
+                                 tmax, hit, occluded) &&
             kAny)
             return;
     }
@@ -678,29 +683,29 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2)) continue;
         AABB b = AABB::of_point(t.v0);
         b.extend(t.v1).extend(t.v2);
-        refs.push_back({b, PrimKind::triangle, std::uint32_t(i)});
+        refs.push_back({b, kind_tag(PrimKind::triangle), std::uint32_t(i)});
     }
     auto shape_bounds = [](const Affine& m, const Vec3& half) {
         return transform_bounds(m, AABB{-half, half});
     };
     for (std::size_t i = 0; i < input.spheres.size(); ++i) {
         const float r = input.spheres[i].radius;
-        refs.push_back({shape_bounds(input.spheres[i].object_to_world, {r, r, r}), PrimKind::sphere,
-                        std::uint32_t(i)});
+        refs.push_back({shape_bounds(input.spheres[i].object_to_world, {r, r, r}),
+                        kind_tag(PrimKind::sphere), std::uint32_t(i)});
     }
     for (std::size_t i = 0; i < input.cylinders.size(); ++i) {
         const CylinderInput& c = input.cylinders[i];
         refs.push_back({shape_bounds(c.object_to_world, {c.radius, 0.5f * c.height, c.radius}),
-                        PrimKind::cylinder, std::uint32_t(i)});
+                        kind_tag(PrimKind::cylinder), std::uint32_t(i)});
     }
     for (std::size_t i = 0; i < input.boxes.size(); ++i) {
         refs.push_back({shape_bounds(input.boxes[i].object_to_world, input.boxes[i].size * 0.5f),
-                        PrimKind::box, std::uint32_t(i)});
+                        kind_tag(PrimKind::box), std::uint32_t(i)});
     }
 
     for (std::size_t i = 0; i < input.csg.size(); ++i)
         if (!input.csg[i].nodes().empty())
-            refs.push_back({input.csg[i].bounds(), PrimKind::csg, std::uint32_t(i)});
+            refs.push_back({input.csg[i].bounds(), kind_tag(PrimKind::csg), std::uint32_t(i)});
 
     bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
     // Sized once: growing nine arrays by push_back costs page faults and copies.
@@ -713,7 +718,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
     for (bvh::Node& n : tree.nodes) {
         if (!n.is_leaf()) continue;
         const std::uint32_t first = n.first;
-        const PrimKind kind = n.kind();
+        const auto kind = PrimKind(n.kind());
         if (kind == PrimKind::triangle) {
             n.first = std::uint32_t(d.triangle_id.size());
             for (int j = 0; j < n.count(); ++j) {

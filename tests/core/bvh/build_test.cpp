@@ -24,7 +24,8 @@ std::vector<PrimRef> random_refs(std::uint32_t seed, int n) {
     for (int i = 0; i < n; ++i) {
         const Vec3 c{u(rng), u(rng), u(rng)};
         const Vec3 e{s(rng), s(rng), s(rng)};
-        refs.push_back({{c - e, c + e}, PrimKind(i % 7 == 0 ? 1 + i % 3 : 0), std::uint32_t(i)});
+        refs.push_back(
+            {{c - e, c + e}, std::uint32_t(i % 7 == 0 ? 1 + i % 3 : 0), std::uint32_t(i)});
     }
     return refs;
 }
@@ -103,22 +104,21 @@ TEST_CASE("the tree is the same for 1 and 2 threads", "[bvh][build]") {
 TEST_CASE("degenerate input: empty, one, identical, and NaN bounds", "[bvh][build]") {
     Config config;
     CHECK(build_tree({}, config).nodes.empty());
-    const std::vector<PrimRef> one = {{{{0, 0, 0}, {1, 1, 1}}, PrimKind::triangle, 0}};
+    const std::vector<PrimRef> one = {{{{0, 0, 0}, {1, 1, 1}}, 0u, 0}};
     const Tree t1 = build_tree(one, config);
     REQUIRE(t1.nodes.size() == 1);
     CHECK(t1.nodes[0].is_leaf());
     // 5000 copies of one box: no SAH split exists; median splits keep the depth bounded.
     std::vector<PrimRef> same;
-    for (std::uint32_t i = 0; i < 5000; ++i)
-        same.push_back({{{0, 0, 0}, {1, 1, 1}}, PrimKind::sphere, i});
+    for (std::uint32_t i = 0; i < 5000; ++i) same.push_back({{{0, 0, 0}, {1, 1, 1}}, 1u, i});
     const Tree ts = build_tree(same, config);
     check_tree(ts, same, config);
     CHECK(ts.depth < 20);
     // NaN and empty bounds are dropped.
     const float nan = std::numeric_limits<float>::quiet_NaN();
     std::vector<PrimRef> bad = random_refs(4, 100);
-    bad.push_back({{{nan, 0, 0}, {1, 1, 1}}, PrimKind::triangle, 1000});
-    bad.push_back({AABB::empty(), PrimKind::triangle, 1001});
+    bad.push_back({{{nan, 0, 0}, {1, 1, 1}}, 0u, 1000});
+    bad.push_back({AABB::empty(), 0u, 1001});
     const Tree tb = build_tree(bad, config);
     bad.resize(100);
     check_tree(tb, bad, config);
