@@ -14,14 +14,6 @@ struct Config {
     /// on the card pile (docs/bvh.md).
     float traversal_cost = 4.0f;
     int parallel_threshold = 4096; ///< subtrees with more primitives are built as TBB tasks
-    /// Single rays traverse the tree collapsed 8-wide (one SIMD test for eight children) or the
-    /// binary tree the packets use. Wide is the default; binary is kept to measure the choice
-    /// (bench/layout_bench.cpp, docs/bvh.md).
-    bool wide_single_rays = true;
-    /// Coherent packets traverse the 8-wide tree, culling eight children at once with one test
-    /// of the packet's bounding frustum, or the binary tree with every lane tested at every node.
-    /// Wide is the default; binary is kept to measure the choice (docs/bvh.md).
-    bool wide_packets = true;
 };
 
 } // namespace pips::bvh

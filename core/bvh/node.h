@@ -14,8 +14,7 @@ inline constexpr int kMaxDepth = 128;
 /// index of its first primitive in its kind's arrays. meta holds, for a leaf, the primitive count
 /// (1..255) in bits 0-7 and the kind in bits 8-15 (a tag below 32 that the tree only keeps apart:
 /// leaves hold one kind; the geometry gives it meaning, PrimKind); for an inner node 0 in bits 0-7
-/// and the split axis in bits 16-17 (left child below, right above), which orders the visit of the
-/// children.
+/// and the split axis in bits 16-17 (left child below, right above).
 struct alignas(32) Node {
     float lo[3];
     std::uint32_t first;

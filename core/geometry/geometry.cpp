@@ -45,8 +45,7 @@ struct ShapeData {
 
 struct Geometry::Data {
     bvh::Config config;
-    std::vector<bvh::Node> nodes;    ///< the binary tree: packets
-    std::vector<bvh::WideNode> wide; ///< the same tree collapsed 8-wide: single rays
+    std::vector<bvh::WideNode> wide; ///< the tree collapsed 8-wide: every kernel traverses it
     AlignedVector<float> x0, y0, z0, x1, y1, z1, x2, y2, z2; // triangles in leaf order, padded
     /// Each triangle's unnormalized geometric normal (v1 - v0) x (v2 - v0), in leaf order: a hit
     /// takes three numbers instead of computing it from nine.
@@ -198,39 +197,9 @@ Vec3 safe_rcp1(const Vec3& dir) {
             1.0f / safe_direction(dir.z)};
 }
 
-/// Closest hit (or, kAny, any hit) below binary node `start`, with ray.tmax the current
-/// closest: single rays on the binary tree (Config::wide_single_rays = false, for measuring).
-template <bool kAny, bool kCount>
-bool traverse1(const Data& d, Ray& ray, std::uint32_t start, Hit& hit, bvh::TraversalStats* stats) {
-    const Vec3 rdir = safe_rcp1(ray.dir);
-    TriangleRay<1> tri(ray);
-    const bool neg[3] = {ray.dir.x < 0, ray.dir.y < 0, ray.dir.z < 0};
-    std::uint32_t stack[bvh::kMaxDepth + 2];
-    int sp = 0;
-    stack[sp++] = start;
-    bool found = false;
-    while (sp > 0) {
-        const bvh::Node& n = d.nodes[stack[--sp]];
-        PIPS_COUNT(node_visits, 1);
-        if (!box_hit<1>(n.lo, n.hi, ray.org, rdir, ray.tmin, ray.tmax)) continue;
-        if (!n.is_leaf()) {
-            // Near child last, so it is popped first.
-            const bool right_first = neg[n.axis()];
-            stack[sp++] = right_first ? n.first : n.first + 1;
-            stack[sp++] = right_first ? n.first + 1 : n.first;
-            continue;
-        }
-        PIPS_COUNT(prim_tests, std::uint64_t(n.count()));
-        if (leaf_hit1<kAny>(d, n.first, n.count(), PrimKind(n.kind()), ray, tri, hit)) {
-            if constexpr (kAny) return true;
-            found = true;
-        }
-    }
-    return found;
-}
-
-/// The same from the root of the 8-wide tree: one ray tests all children of a node at once and
-/// visits the hit ones nearest first, skipping any whose entry lies beyond the closest hit.
+/// Closest hit (or, kAny, any hit) from the root of the 8-wide tree: one ray tests all children of
+/// a node at once and visits the hit ones nearest first, skipping any whose entry lies beyond the
+/// closest hit.
 template <bool kAny, bool kCount>
 bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
     using F = vfloat<bvh::kWide>;
@@ -318,15 +287,11 @@ bool traverse_wide1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stat
     }
 }
 
-/// The single-ray traversal the Config asks for, from the root; counting into *stats when
-/// stats is not null.
+/// traverse_wide1 from the root, counting into *stats when stats is not null.
 template <bool kAny>
 bool trace1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
-    if (stats)
-        return d.config.wide_single_rays ? traverse_wide1<kAny, true>(d, ray, hit, stats)
-                                         : traverse1<kAny, true>(d, ray, 0, hit, stats);
-    return d.config.wide_single_rays ? traverse_wide1<kAny, false>(d, ray, hit, stats)
-                                     : traverse1<kAny, false>(d, ray, 0, hit, stats);
+    return stats ? traverse_wide1<kAny, true>(d, ray, hit, stats)
+                 : traverse_wide1<kAny, false>(d, ray, hit, stats);
 }
 
 /// Hits of K rays that found nothing: t = tmax, prim -1.
@@ -451,45 +416,6 @@ bool leaf_packet(const Data& d, std::uint32_t first, int prims, PrimKind kind, c
     return shrank;
 }
 
-/// A coherent packet through the binary tree, every active lane tested at every node
-/// (Config::wide_packets = false, for measuring).
-template <int K, bool kAny, bool kCount>
-void traverse_packet(const Data& d, const RayK<K>& rays, vbool<K> active, HitK<K>& hit,
-                     vbool<K>& occluded, bvh::TraversalStats* stats) {
-    using F = vfloat<K>;
-    const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
-    TriangleRay<K> tri(rays);
-    tri.use_uniform_permutation(active);
-    F tmax = rays.tmax;
-    // Children are visited in the order of the first active ray's direction: coherent packets
-    // share it.
-    const Vec3 lead = lane(rays.dir, std::countr_zero(movemask(active)));
-    const bool neg[3] = {lead.x < 0, lead.y < 0, lead.z < 0};
-    std::uint32_t stack[bvh::kMaxDepth + 2];
-    int sp = 0;
-    stack[sp++] = 0;
-    while (sp > 0) {
-        const std::uint32_t index = stack[--sp];
-        const bvh::Node& n = d.nodes[index];
-        const vbool<K> m = active & box_hit<K>(n.lo, n.hi, rays.org, rdir, rays.tmin, tmax);
-        PIPS_COUNT(packet_steps, 1);
-        PIPS_COUNT(node_visits, std::uint64_t(count(active)));
-        PIPS_COUNT(active_lanes, std::uint64_t(count(m)));
-        if (none(m)) continue;
-        if (!n.is_leaf()) {
-            const bool right_first = neg[n.axis()];
-            stack[sp++] = right_first ? n.first : n.first + 1;
-            stack[sp++] = right_first ? n.first + 1 : n.first;
-            continue;
-        }
-        PIPS_COUNT(prim_tests, std::uint64_t(n.count()) * std::uint64_t(count(m)));
-        if (leaf_packet<K, kAny>(d, n.first, n.count(), PrimKind(n.kind()), rays, tri, m, active,
-                                 tmax, hit, occluded) &&
-            kAny)
-            return;
-    }
-}
-
 /// A coherent packet (one octant of directions) through the 8-wide tree. The packet's rays lie
 /// in a frustum: per axis, their origins span [omin, omax] and their reciprocal directions
 /// [rmin, rmax], so a child box's slab distances over all rays are bounded by the near plane's
@@ -596,20 +522,14 @@ void traverse_packet_wide(const Data& d, const RayK<K>& rays, vbool<K> active, H
     }
 }
 
-/// The packet traversal the Config asks for, from the root.
+/// traverse_packet_wide from the root, counting into *stats when stats is not null.
 template <int K, bool kAny>
 void trace_packet(const Data& d, const RayK<K>& rays, const vbool<K>& active, HitK<K>& hit,
                   vbool<K>& occluded, bvh::TraversalStats* stats) {
-    if (stats) {
-        if (d.config.wide_packets)
-            traverse_packet_wide<K, kAny, true>(d, rays, active, hit, occluded, stats);
-        else
-            traverse_packet<K, kAny, true>(d, rays, active, hit, occluded, stats);
-    } else if (d.config.wide_packets) {
+    if (stats)
+        traverse_packet_wide<K, kAny, true>(d, rays, active, hit, occluded, stats);
+    else
         traverse_packet_wide<K, kAny, false>(d, rays, active, hit, occluded, stats);
-    } else {
-        traverse_packet<K, kAny, false>(d, rays, active, hit, occluded, stats);
-    }
 }
 
 /// Whether the active rays share one octant of directions. Packets that do not (incoherent rays,
@@ -773,8 +693,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
         report->depth = tree.depth;
         report->mean_leaf_size = report->leaves ? double(in_leaves) / double(report->leaves) : 0;
     }
-    d.nodes = std::move(tree.nodes);
-    if (d.config.wide_single_rays || d.config.wide_packets) d.wide = bvh::collapse_wide(d.nodes);
+    d.wide = bvh::collapse_wide(tree.nodes);
     if (report)
         report->build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
@@ -786,7 +705,7 @@ Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
     if (stats) stats->rays += 1;
     const bool valid = finite_rays<1>(ray);
     Hit h = miss_hits<1>(valid ? ray.tmax : kInf);
-    if (data_->nodes.empty() || !valid) return h;
+    if (data_->wide.empty() || !valid) return h;
     Ray r = ray;
     trace1<false>(*data_, r, h, stats);
     finish_hit(*data_, h);
@@ -796,7 +715,7 @@ Hit Geometry::intersect1(const Ray& ray, bvh::TraversalStats* stats) const {
 bvh::TraversalStats Geometry::count1(const Ray& ray) const {
     bvh::TraversalStats s;
     s.rays = 1;
-    if (data_->nodes.empty() || !finite_rays<1>(ray)) return s;
+    if (data_->wide.empty() || !finite_rays<1>(ray)) return s;
     Ray r = ray;
     Hit h = miss_hits<1>(ray.tmax);
     trace1<false>(*data_, r, h, &s);
@@ -805,7 +724,7 @@ bvh::TraversalStats Geometry::count1(const Ray& ray) const {
 
 bool Geometry::occluded1(const Ray& ray, bvh::TraversalStats* stats) const {
     if (stats) stats->rays += 1;
-    if (data_->nodes.empty() || !finite_rays<1>(ray)) return false;
+    if (data_->wide.empty() || !finite_rays<1>(ray)) return false;
     Ray r = ray;
     Hit h;
     return trace1<true>(*data_, r, h, stats);
@@ -817,7 +736,7 @@ HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
     const vbool<K> live = active & finite_rays<K>(rays);
     HitK<K> h = miss_hits<K>(select(live, rays.tmax, vfloat<K>(kInf)));
     if (stats) stats->rays += std::uint64_t(count(live));
-    if (data_->nodes.empty() || none(live)) return h;
+    if (data_->wide.empty() || none(live)) return h;
     if (!coherent<K>(rays, live)) {
         Ray one[K];
         split_rays<K>(rays, one);
@@ -849,7 +768,7 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
     const vbool<K> live = active & finite_rays<K>(rays);
     vbool<K> result = live & !live;
     if (stats) stats->rays += std::uint64_t(count(live));
-    if (data_->nodes.empty() || none(live)) return result;
+    if (data_->wide.empty() || none(live)) return result;
     if (!coherent<K>(rays, live)) {
         Ray one[K];
         split_rays<K>(rays, one);

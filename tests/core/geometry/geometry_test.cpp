@@ -76,7 +76,6 @@ TEST_CASE("single-ray kernels equal brute force on random scenes of every kind",
         const GeometryInput in = random_scene(seed, 150, 6);
         bvh::Config config;
         config.max_leaf_size = seed % 2 ? 8 : 3;
-        config.wide_single_rays = seed <= 2; // both single-ray layouts
         const Geometry g = Geometry::build(in, config);
         const auto rays = random_rays(seed * 77, 250000); // 1M rays over the four scenes
         int mismatches = 0, hits = 0, ties = 0;
@@ -108,11 +107,7 @@ TEMPLATE_LIST_TEST_CASE("packet kernels equal the single-ray kernel lane by lane
                         "[geometry][traversal]", PacketWidths) {
     constexpr int K = TestType::value;
     const GeometryInput in = random_scene(9, 300, 8);
-    const bool wide = GENERATE(true, false);
-    INFO((wide ? "8-wide frustum" : "binary") << " packet traversal");
-    bvh::Config config;
-    config.wide_packets = wide;
-    const Geometry g = Geometry::build(in, config);
+    const Geometry g = Geometry::build(in);
     // Coherent packets (a pinhole grid: one origin), incoherent ones (random rays), coherent
     // ones with K origins (a grid of origins aimed at one point, as shadow rays to a light are),
     // and axis-parallel packets on the grid lines x, y = k / 16, where boxes share faces.

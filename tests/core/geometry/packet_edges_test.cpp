@@ -115,15 +115,11 @@ void check_lane(const Geometry& g, const Ray& ray, const HitK<K>& h, const vbool
 TEMPLATE_LIST_TEST_CASE("packets of one active lane among padding equal the single-ray kernels",
                         "[geometry][traversal][packet]", PacketWidths) {
     constexpr int K = TestType::value;
-    const bool wide = GENERATE(true, false);
-    INFO((wide ? "8-wide frustum" : "binary") << " packet traversal");
-    bvh::Config config;
-    config.wide_packets = wide;
     const std::vector<Ray> rays = edge_rays();
     int hits = 0;
     for (const Scene& scene : edge_scenes()) {
         INFO(scene.name);
-        const Geometry g = Geometry::build(scene.in, config);
+        const Geometry g = Geometry::build(scene.in);
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const int l = int(i % std::size_t(K));
             const RayK<K> p = packet_with<K>(rays[i], l, int(i));
