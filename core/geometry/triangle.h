@@ -211,10 +211,12 @@ inline TriangleHit<K> intersect_triangle(const TriangleRay<K>& r, const vbool<K>
 
 /// K rays sharing one permutation (r.uniform_kz >= 0) against one triangle whose coordinates
 /// are given already permuted: a = (v0[kx], v0[ky], v0[kz]) and so on. The caller picks the
-/// permuted coordinate arrays once for many triangles.
+/// permuted coordinate arrays once for many triangles. Flattened: the coherent packets' leaf loop
+/// runs this for every triangle, and the watertight test inlined into it saves a call per test.
 template <int K>
-inline TriangleHit<K> intersect_triangle_permuted(const TriangleRay<K>& r, const vbool<K>& active,
-                                                  const Vec3& a, const Vec3& b, const Vec3& c) {
+[[gnu::always_inline, gnu::flatten]] inline TriangleHit<K>
+intersect_triangle_permuted(const TriangleRay<K>& r, const vbool<K>& active, const Vec3& a,
+                            const Vec3& b, const Vec3& c) {
     if (r.shared_origin) {
         const Vec3& s = r.shared_org;
         return watertight_hit<K>(Vec3v<K>(a - s), Vec3v<K>(b - s), Vec3v<K>(c - s), r.sx, r.sy,

@@ -1,0 +1,99 @@
+#pragma once
+// A coherent packet of K rays through the 8-wide tree: the pop loop, with the leaf test passed in.
+
+#include <cstdint>
+
+#include "core/bvh/child_order.h"
+#include "core/bvh/frustum.h"
+#include "core/bvh/node.h"
+#include "core/bvh/node_test.h"
+#include "core/bvh/stats.h"
+#include "core/bvh/wide.h"
+#include "core/math/ray.h"
+#include "simd/simd.h"
+
+namespace pips::bvh {
+
+/// Closest hits (or, kAny, any hits) of the active rays, which share one octant, in the wide tree
+/// `nodes` (not empty). Inner nodes are tested with the packet's frustum (frustum.h), eight
+/// children at once, and visited by the frustum's entry distance. Lanes are tested one by one
+/// only at leaves, when a leaf is popped: the lanes whose own box test accepts it, against their
+/// closest hit so far, test its primitives, and no others. (Testing the lanes at inner children
+/// too cost more than it saved: 0.8x on the card pile's camera rays; without the test at leaves,
+/// the loose frustum of shadow rays from spread origins tested 60 triangles per ray on the
+/// 1M-triangle pile instead of ~15.)
+///
+/// leaf(first, count, kind, live, active, tmax) tests a leaf's primitives for the `live` lanes.
+/// Closest hit: it shrinks tmax per lane and returns whether some lane hit. Any hit: it takes
+/// the occluded lanes out of `active` and returns true when none is left. kCount adds the work
+/// to *stats (node and leaf visits are the packet steps, the lanes live at each the active lanes).
+template <int K, bool kAny, bool kCount, class LeafFn>
+[[gnu::always_inline]] inline void traverse_packet(const WideNode* nodes, const RayK<K>& rays,
+                                                   vbool<K> active, bool shared_origin,
+                                                   LeafFn&& leaf, TraversalStats* stats) {
+    const Vec3v<K> rdir = safe_rcp<K>(rays.dir);
+    vfloat<K> tmax = rays.tmax;
+    const Frustum frustum(rays, rdir, active, shared_origin);
+    const vfloat<K> ninf(-kInf);
+    float far_bound = reduce_max(select(active, tmax, ninf));
+    struct Entry {
+        std::uint32_t child, meta;
+        float near;
+        std::uint32_t box; ///< a leaf's box: its parent's wide index times 8 plus its slot
+    };
+    // Each visited level pops one entry and pushes at most eight; trees are at most kMaxDepth deep.
+    Entry stack[kMaxDepth * kWide];
+    int sp = 0;
+    stack[sp++] = {0, 0, -kInf, 0};
+    while (sp > 0) {
+        const Entry e = stack[--sp];
+        if (e.near > far_bound) continue;
+        if (e.meta != 0) {
+            // The lanes whose own box test accepts the leaf, tested now rather than when it was
+            // pushed: with the closest hits found since, against a shorter tmax, and not at all
+            // for a leaf the frustum's far bound has culled by then.
+            const WideNode& parent = nodes[e.box >> 3];
+            const int c = int(e.box & 7u);
+            const float clo[3] = {parent.lo_x[c], parent.lo_y[c], parent.lo_z[c]};
+            const float chi[3] = {parent.hi_x[c], parent.hi_y[c], parent.hi_z[c]};
+            const vbool<K> live = active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax);
+            if (none(live)) continue;
+            const int count = int(e.meta & 0xffu);
+            if constexpr (kCount) {
+                stats->packet_steps += 1;
+                stats->active_lanes += std::uint64_t(pips::count(live));
+                stats->prim_tests += std::uint64_t(count) * std::uint64_t(pips::count(live));
+            }
+            if (leaf(e.child, count, (e.meta >> 8) & 0xffu, live, active, tmax)) {
+                // Any hit: no lane left. Closest hit: the bound tightens only after a hit.
+                if constexpr (kAny)
+                    return;
+                else
+                    far_bound = reduce_max(select(active, tmax, ninf));
+            }
+            continue;
+        }
+        const WideNode& n = nodes[e.child];
+        if constexpr (kCount) {
+            stats->packet_steps += 1;
+            stats->node_visits += std::uint64_t(pips::count(active));
+            stats->active_lanes += std::uint64_t(pips::count(active));
+        }
+        vfloat<kWide> near;
+        std::uint32_t bits = frustum.hit_children(n, far_bound, near);
+        if (!bits) continue;
+        alignas(32) float dist[kWide];
+        store(dist, near);
+        // Push the hit children farthest first, nearest on top.
+        const int base = sp;
+        while (bits) {
+            const int c = std::countr_zero(bits);
+            bits &= bits - 1;
+            push_by_distance(
+                stack, base, sp,
+                Entry{n.child[c], n.meta[c], dist[c], e.child * 8u + std::uint32_t(c)});
+        }
+    }
+}
+
+} // namespace pips::bvh

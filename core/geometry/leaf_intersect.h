@@ -1,0 +1,173 @@
+#pragma once
+// The leaf tests: one ray, or K rays, against the primitives of one BVH leaf (one kind per leaf).
+// Prims is Geometry::Data (geometry.cpp): per-kind SoA arrays in leaf order.
+
+#include <bit>
+#include <cstdint>
+
+#include "core/geometry/csg_packet.h"
+#include "core/geometry/hit.h"
+#include "core/geometry/shape_data.h"
+#include "core/geometry/triangle.h"
+
+namespace pips {
+
+/// Lanes of one ray's leaf test against a leaf's triangles (leaves hold at most 8 by default).
+inline constexpr int kLeafLanes = 8;
+
+/// One ray against the primitives [first, first + count) of `kind`; ray.tmax shrinks to each
+/// closer hit. Returns whether anything was hit (for kAny: at the first hit). The hit's prim and
+/// kind refer to the kind arrays (leaf order) until finish_hit maps them to input ids.
+template <bool kAny, class Prims>
+bool leaf_hit1(const Prims& d, std::uint32_t first, int count, PrimKind kind, Ray& ray,
+               TriangleRay<1>& tri, Hit& hit) {
+    bool found = false;
+    if (kind == PrimKind::triangle) {
+        // Eight triangles per test: the arrays are padded so the loads stay inside them.
+        for (int j = 0; j < count; j += kLeafLanes) {
+            const std::size_t i = first + std::size_t(j);
+            using V = Vec3v<kLeafLanes>;
+            const V a{load_unaligned<kLeafLanes>(&d.x0[i]), load_unaligned<kLeafLanes>(&d.y0[i]),
+                      load_unaligned<kLeafLanes>(&d.z0[i])};
+            const V b{load_unaligned<kLeafLanes>(&d.x1[i]), load_unaligned<kLeafLanes>(&d.y1[i]),
+                      load_unaligned<kLeafLanes>(&d.z1[i])};
+            const V c{load_unaligned<kLeafLanes>(&d.x2[i]), load_unaligned<kLeafLanes>(&d.y2[i]),
+                      load_unaligned<kLeafLanes>(&d.z2[i])};
+            tri.tmax = ray.tmax;
+            const auto h =
+                intersect_triangles<kLeafLanes>(tri, first_lanes<kLeafLanes>(count - j), a, b, c);
+            if (none(h.hit)) continue;
+            if constexpr (kAny) return true;
+            const float t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
+            const int l = std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
+            ray.tmax = t;
+            hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
+            hit.prim = std::int32_t(i) + l;
+            hit.kind = std::int32_t(PrimKind::triangle);
+            found = true;
+        }
+        return found;
+    }
+    if (kind == PrimKind::csg) {
+        for (int j = 0; j < count; ++j) {
+            const csg::Tree& tree = d.csg[first + std::size_t(j)];
+            if constexpr (kAny) {
+                if (csg::occluded1(tree, ray)) return true;
+                continue;
+            }
+            const csg::CsgHit h = csg::intersect1(tree, ray);
+            if (!h.hit) continue;
+            ray.tmax = h.at.t;
+            // The leaf and its primitive ride in u and v until finish_hit resolves them.
+            hit.t = h.at.t, hit.u = int_as_float(h.at.leaf), hit.v = int_as_float(h.at.prim);
+            hit.prim = std::int32_t(first) + j;
+            hit.kind = std::int32_t(PrimKind::csg);
+            hit.ng = h.at.n;
+            found = true;
+        }
+        return found;
+    }
+    for (int j = 0; j < count; ++j) {
+        const std::size_t i = first + std::size_t(j);
+        const ShapeData& shape = d.shapes[shape_slot(kind)][i];
+        const ShapeSpan<1> s = shape_span<1>(shape, kind, ray);
+        float t;
+        Vec3 normal;
+        if (!first_crossing<1>(s, ray.tmin, ray.tmax, t, normal)) continue;
+        if constexpr (kAny) return true;
+        ray.tmax = t;
+        hit.t = t, hit.u = 0, hit.v = 0;
+        hit.prim = std::int32_t(i);
+        hit.kind = std::int32_t(kind);
+        hit.ng = transform_normal<1>(shape.world_to_object, normal);
+        found = true;
+    }
+    return found;
+}
+
+/// K rays against the primitives [first, first + prims) of `kind`; `live` are the lanes that
+/// may reach them. Closest hit: tmax and hit shrink per lane; returns whether some lane hit. Any
+/// hit: occluded lanes join `occluded` and leave `active`; returns true when no active lane is
+/// left. Hits keep the unnormalized normal and leaf-order ids until finish_packet.
+template <int K, bool kAny, class Prims>
+bool leaf_packet(const Prims& d, std::uint32_t first, int prims, PrimKind kind, const RayK<K>& rays,
+                 TriangleRay<K>& tri, vbool<K> live, vbool<K>& active, vfloat<K>& tmax,
+                 HitK<K>& hit, vbool<K>& occluded) {
+    bool shrank = false;
+    using F = vfloat<K>;
+    // With one permutation for all lanes (coherent packets), the coordinate arrays are picked
+    // once for the leaf, in local pointers the compiler keeps in registers.
+    const float* p[9] = {};
+    if (kind == PrimKind::triangle && tri.uniform_kz >= 0) {
+        const float* const v0[3] = {d.x0.data(), d.y0.data(), d.z0.data()};
+        const float* const v1[3] = {d.x1.data(), d.y1.data(), d.z1.data()};
+        const float* const v2[3] = {d.x2.data(), d.y2.data(), d.z2.data()};
+        const int axes[3] = {tri.uniform_kx, tri.uniform_ky, tri.uniform_kz};
+        for (int k = 0; k < 3; ++k)
+            p[k] = v0[axes[k]], p[3 + k] = v1[axes[k]], p[6 + k] = v2[axes[k]];
+    }
+    for (int j = 0; j < prims; ++j) {
+        const std::size_t i = first + std::size_t(j);
+        vbool<K> got;
+        F t;
+        if (kind == PrimKind::triangle) {
+            tri.tmax = tmax;
+            const TriangleHit<K> h =
+                p[0] ? intersect_triangle_permuted<K>(tri, live, {p[0][i], p[1][i], p[2][i]},
+                                                      {p[3][i], p[4][i], p[5][i]},
+                                                      {p[6][i], p[7][i], p[8][i]})
+                     : intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
+            got = h.hit;
+            if (none(got)) continue; // most tests: nothing to write
+            t = h.t;
+            if constexpr (!kAny) {
+                hit.u = select(got, h.u, hit.u);
+                hit.v = select(got, h.v, hit.v);
+                hit.ng = select(got, Vec3v<K>(d.normal[i]), hit.ng);
+            }
+        } else if (kind == PrimKind::csg) {
+            RayK<K> r = rays;
+            r.tmax = tmax;
+            if constexpr (kAny) {
+                got = live & csg::occluded<K>(d.csg[i], r, live);
+                if (none(got)) continue;
+            } else {
+                const csg::CsgHitK<K> h = csg::intersect<K>(d.csg[i], r, live);
+                got = live & h.hit;
+                if (none(got)) continue;
+                t = h.t;
+                hit.ng = select(got, h.n, hit.ng);
+                hit.u = select(got, int_as_float(h.leaf), hit.u);
+                hit.v = select(got, int_as_float(h.prim), hit.v);
+            }
+        } else {
+            RayK<K> r = rays;
+            r.tmax = tmax;
+            const ShapeData& shape = d.shapes[shape_slot(kind)][i];
+            const ShapeSpan<K> s = shape_span<K>(shape, kind, r);
+            Vec3v<K> normal;
+            got = live & first_crossing<K>(s, rays.tmin, tmax, t, normal);
+            if (none(got)) continue;
+            if constexpr (!kAny) {
+                hit.ng = select(got, transform_normal<K>(shape.world_to_object, normal), hit.ng);
+                hit.u = select(got, F(0.0f), hit.u);
+                hit.v = select(got, F(0.0f), hit.v);
+            }
+        }
+        if constexpr (kAny) {
+            occluded = occluded | got;
+            active = active & !got;
+            live = live & !got;
+            if (none(active)) return true;
+        } else {
+            tmax = select(got, t, tmax);
+            shrank = true;
+            hit.t = select(got, t, hit.t);
+            hit.prim = select(got, vint<K>(std::int32_t(i)), hit.prim);
+            hit.kind = select(got, vint<K>(std::int32_t(kind)), hit.kind);
+        }
+    }
+    return shrank;
+}
+
+} // namespace pips
