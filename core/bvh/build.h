@@ -26,7 +26,8 @@ struct Tree {
 
 /// Binned SAH build (Wald 2007) with a TBB task per large subtree. Leaves hold one kind of
 /// primitive and at most config.max_leaf_size of them; past depth 100 nodes are split at the
-/// median so traversal stacks stay bounded (kMaxDepth). Deterministic: the same input gives the
+/// median, which keeps trees of any size one can build within kMaxDepth (bound_depth in
+/// depth_bound.h makes sure). Deterministic: the same input gives the
 /// same tree for any thread count. Primitives with empty or NaN bounds are dropped. An empty
 /// input gives an empty tree (no nodes).
 Tree build_tree(std::vector<PrimRef> refs, const Config& config);

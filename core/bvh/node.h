@@ -7,7 +7,8 @@
 
 namespace pips::bvh {
 
-/// The deepest tree the traversal kernels take: their stacks are sized for it.
+/// The deepest tree the traversal kernels take: their stacks are sized for it, and Geometry::build
+/// brings every tree within it (core/bvh/depth_bound.h).
 inline constexpr int kMaxDepth = 128;
 
 /// An inner node's children are nodes[first] and nodes[first + 1]; `first` of a leaf is the

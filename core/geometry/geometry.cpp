@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/bvh/build.h"
+#include "core/bvh/depth_bound.h"
 #include "core/bvh/traverse_packet.h"
 #include "core/bvh/traverse_single.h"
 #include "core/bvh/wide.h"
@@ -175,6 +176,7 @@ Geometry Geometry::build(const GeometryInput& input, const bvh::Config& config,
             refs.push_back({input.csg[i].bounds(), kind_tag(PrimKind::csg), std::uint32_t(i)});
 
     bvh::Tree tree = bvh::build_tree(std::move(refs), d.config);
+    bvh::bound_depth(tree); // the kernels' stacks hold kMaxDepth levels
     // Sized once: growing nine arrays by push_back costs page faults and copies.
     const std::size_t n_tri = input.triangles.size() + kLeafLanes;
     for (auto* a : {&d.x0, &d.y0, &d.z0, &d.x1, &d.y1, &d.z1, &d.x2, &d.y2, &d.z2})
