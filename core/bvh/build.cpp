@@ -38,7 +38,7 @@ constexpr std::uint32_t kSparseSize = 64;
 constexpr float kOverlapOfNode = 0.1f;
 constexpr float kOverlapOfRoot = 1e-5f;
 constexpr int kSpatialBins = 16;
-constexpr std::uint32_t kTriangleBit = 1u << std::uint32_t(PrimKind::triangle);
+constexpr std::uint32_t kTriangleBit = 1u << kTriangleKind;
 
 /// One box is one 4-lane row per corner (x, y, z and a spare lane), the width of an SSE register.
 using F4 = xsimd::batch<float, xsimd::sse4_2>;
@@ -512,11 +512,11 @@ struct Builder {
             PrimRef& p = out[i];
             p.bounds = {{r.lo[0], r.lo[1], r.lo[2]}, {r.hi[0], r.hi[1], r.hi[2]}};
             p.index = std::bit_cast<std::uint32_t>(r.lo[3]);
-            p.kind = PrimKind(std::bit_cast<std::uint32_t>(r.hi[3]));
+            p.kind = std::bit_cast<std::uint32_t>(r.hi[3]);
             p.centroid = p.bounds.centroid();
         }
         slots[slot] = Node::leaf(to_aabb(info.lo, info.hi), begin, int(end - begin),
-                                 PrimKind(std::countr_zero(info.kinds)));
+                                 std::uint32_t(std::countr_zero(info.kinds)));
         return {depth, 1};
     }
 

@@ -2,13 +2,10 @@
 // The input primitives of a Geometry, as Open Inventor defines them.
 
 #include "core/math/affine.h"
+#include "core/math/triangle_input.h"
 #include "core/math/vec3.h"
 
 namespace pips {
-
-struct TriangleInput {
-    Vec3 v0, v1, v2;
-};
 
 /// The triangle's geometric normal along (v1 - v0) x (v2 - v0), not normalised, with the edges
 /// in units of a power of two near their largest component: the same direction bit for bit as

@@ -25,7 +25,8 @@ std::vector<PrimRef> random_refs(std::uint32_t seed, int n) {
     for (int i = 0; i < n; ++i) {
         const Vec3 c{u(rng), u(rng), u(rng)};
         const Vec3 e{s(rng), s(rng), s(rng)};
-        refs.push_back({{c - e, c + e}, PrimKind(i % 7 == 0 ? 1 + i % 3 : 0), std::uint32_t(i)});
+        refs.push_back(
+            {{c - e, c + e}, std::uint32_t(i % 7 == 0 ? 1 + i % 3 : 0), std::uint32_t(i)});
     }
     return refs;
 }
@@ -104,22 +105,21 @@ TEST_CASE("the tree is the same for 1 and 2 threads", "[bvh][build]") {
 TEST_CASE("degenerate input: empty, one, identical, and NaN bounds", "[bvh][build]") {
     Config config;
     CHECK(build_tree({}, config).nodes.empty());
-    const std::vector<PrimRef> one = {{{{0, 0, 0}, {1, 1, 1}}, PrimKind::triangle, 0}};
+    const std::vector<PrimRef> one = {{{{0, 0, 0}, {1, 1, 1}}, 0u, 0}};
     const Tree t1 = build_tree(one, config);
     REQUIRE(t1.nodes.size() == 1);
     CHECK(t1.nodes[0].is_leaf());
     // 5000 copies of one box: no SAH split exists; median splits keep the depth bounded.
     std::vector<PrimRef> same;
-    for (std::uint32_t i = 0; i < 5000; ++i)
-        same.push_back({{{0, 0, 0}, {1, 1, 1}}, PrimKind::sphere, i});
+    for (std::uint32_t i = 0; i < 5000; ++i) same.push_back({{{0, 0, 0}, {1, 1, 1}}, 1u, i});
     const Tree ts = build_tree(same, config);
     check_tree(ts, same, config);
     CHECK(ts.depth < 20);
     // NaN and empty bounds are dropped.
     const float nan = std::numeric_limits<float>::quiet_NaN();
     std::vector<PrimRef> bad = random_refs(4, 100);
-    bad.push_back({{{nan, 0, 0}, {1, 1, 1}}, PrimKind::triangle, 1000});
-    bad.push_back({AABB::empty(), PrimKind::triangle, 1001});
+    bad.push_back({{{nan, 0, 0}, {1, 1, 1}}, 0u, 1000});
+    bad.push_back({AABB::empty(), 0u, 1001});
     const Tree tb = build_tree(bad, config);
     bad.resize(100);
     check_tree(tb, bad, config);
@@ -151,7 +151,7 @@ std::vector<PrimRef> refs_of(const std::vector<TriangleInput>& tris) {
     for (std::size_t i = 0; i < tris.size(); ++i) {
         AABB b = AABB::of_point(tris[i].v0);
         b.extend(tris[i].v1).extend(tris[i].v2);
-        refs.push_back({b, PrimKind::triangle, std::uint32_t(i)});
+        refs.push_back({b, kTriangleKind, std::uint32_t(i)});
     }
     return refs;
 }
@@ -265,7 +265,7 @@ TEST_CASE("spatial splits: the same tree for 1 and 2 threads, with mixed kinds",
     // Shapes are never split: they go by centroid and stay one reference each.
     for (std::uint32_t i = 0; i < 50; ++i)
         refs.push_back({{{-1.0f + 0.04f * float(i), -1, -1}, {-0.9f + 0.04f * float(i), 1, 1}},
-                        PrimKind(1 + i % 3),
+                        std::uint32_t(1 + i % 3), // shape kinds: never split
                         i});
     Config config;
     config.spatial_splits = true;
@@ -288,7 +288,7 @@ TEST_CASE("spatial splits: the same tree for 1 and 2 threads, with mixed kinds",
     for (std::size_t i = 0; i < one.order.size(); ++i) {
         CHECK(one.order[i].index == two.order[i].index);
         CHECK(one.order[i].bounds.lo.x == two.order[i].bounds.lo.x);
-        shape_refs += one.order[i].kind != PrimKind::triangle;
+        shape_refs += one.order[i].kind != kTriangleKind;
     }
     CHECK(shape_refs == 50);
 }

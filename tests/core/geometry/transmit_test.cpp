@@ -63,7 +63,8 @@ Vec3 by_hits(const Geometry& g, const Transmission& pass, Ray r, bool& crossed_p
         if (PrimKind(h.kind) == PrimKind::sphere && max_component(f) > 0.0f) crossed_plain = true;
         through = through * f;
         if (max_component(through) <= 0.0f) return {0, 0, 0};
-        r.tmin = h.t;
+        // Strictly past it: the kernels' scaled t test can return a hit at t == tmin again.
+        r.tmin = std::nextafter(h.t, kInf);
     }
     FAIL("more than 64 surfaces along one segment");
     return through;
