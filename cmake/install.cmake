@@ -17,7 +17,7 @@ set(PIPS_PUBLIC_HEADERS
   # <pips/pips.h>: the BVH over the caller's primitives and its traversal kernels (stable).
   simd/arith.h simd/mask.h simd/memory.h simd/simd.h simd/vec3v.h simd/width.h
   core/error.h
-  core/math/aabb.h core/math/affine.h core/math/ray.h core/math/vec3.h
+  core/math/aabb.h core/math/affine.h core/math/ray.h core/math/triangle_input.h core/math/vec3.h
   core/bvh/build_report.h core/bvh/config.h core/bvh/stats.h
   core/geometry/csg.h core/geometry/geometry.h core/geometry/hit.h core/geometry/mesh_input.h
   core/geometry/ray_stream.h core/geometry/shape_span.h core/geometry/shapes.h
