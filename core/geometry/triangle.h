@@ -186,7 +186,12 @@ inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const
     // unspecified).
     if (none(hit)) return {hit, zero, zero, zero};
     const F inv_det = F(1.0f) / det;
-    return {hit, t_scaled * inv_det, v * inv_det, w * inv_det};
+    const F t = t_scaled * inv_det;
+    // The scaled comparison rounds differently from the division: t can come out at tmin (the
+    // same hit found again by a ray restarted at it) or past tmax. The interval is (tmin, tmax].
+    vbool<K> kept = hit & (t > tmin);
+    kept = kept & (t <= tmax);
+    return {kept, t, v * inv_det, w * inv_det};
 }
 
 /// K rays against one triangle.

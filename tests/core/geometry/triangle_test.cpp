@@ -135,3 +135,43 @@ TEMPLATE_LIST_TEST_CASE("the shared-permutation fast path of coherent packets eq
     }
     CHECK(uniform_packets == 225);
 }
+
+TEMPLATE_LIST_TEST_CASE(
+    "a hit lies in (tmin, tmax]: a ray restarted at a hit does not find it again",
+    "[geometry][triangle]", PacketWidths) {
+    // Long thin slivers at random, rays at random: the scaled comparison and the division round
+    // differently, so without the check on the divided t some restarts find the same hit again.
+    constexpr int K = TestType::value;
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<float> u(-6.0f, 6.0f), w(0.02f, 0.1f), z(0.2f, 4.0f);
+    int hits = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Vec3 a{u(rng), u(rng), z(rng)}, b{u(rng), u(rng), z(rng)};
+        const Vec3 c = b + Vec3{w(rng), w(rng), w(rng)};
+        // Aimed at a random point of the triangle, reached at a random t in (0, 1).
+        float s = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+        float r = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+        if (s + r > 1.0f) s = 1.0f - s, r = 1.0f - r;
+        const Vec3 on = a + (b - a) * s + (c - a) * r;
+        const Vec3 from{u(rng), u(rng), 0.001f};
+        const float reach = std::uniform_real_distribution<float>(0.05f, 0.95f)(rng);
+        const Ray ray{from, (on - from) * (1.0f / reach), 0.0f, 1.0f};
+        const auto h = intersect_triangle<1>(TriangleRay<1>(ray), true, a, b, c);
+        if (!h.hit) continue;
+        ++hits;
+        CHECK(h.t > ray.tmin);
+        CHECK(h.t <= ray.tmax);
+        Ray again = ray;
+        again.tmin = h.t;
+        CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(again), true, a, b, c).hit);
+        Ray shorter = ray;
+        shorter.tmax = std::nextafter(h.t, 0.0f);
+        CHECK_FALSE(intersect_triangle<1>(TriangleRay<1>(shorter), true, a, b, c).hit);
+        // The same restarted ray in every lane of a packet.
+        const RayK<K> packet{Vec3v<K>(again.org), Vec3v<K>(again.dir), vfloat<K>(again.tmin),
+                             vfloat<K>(again.tmax)};
+        const vbool<K> all = vfloat<K>(0.0f) == vfloat<K>(0.0f);
+        CHECK(none(intersect_triangle<K>(TriangleRay<K>(packet), all, a, b, c).hit));
+    }
+    CHECK(hits > 15000);
+}
