@@ -137,7 +137,7 @@ TEMPLATE_LIST_TEST_CASE("the shared-permutation fast path of coherent packets eq
 }
 
 TEMPLATE_LIST_TEST_CASE(
-    "a hit lies in (tmin, tmax]: a ray restarted at a hit does not find it again",
+    "a hit lies strictly past tmin and not past tmax: a restarted ray does not find it again",
     "[geometry][triangle]", PacketWidths) {
     // Long thin slivers at random, rays at random: the scaled comparison and the division round
     // differently, so without the check on the divided t some restarts find the same hit again.
