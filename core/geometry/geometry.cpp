@@ -339,8 +339,11 @@ vbool<K> Geometry::occluded(const RayK<K>& rays, const vbool<K>& active,
 
 const Vec3& Transmission::of(PrimKind kind, std::int32_t prim) const {
     static const Vec3 kOpaque{0, 0, 0};
-    const std::vector<Vec3>* list[] = {&triangle, &sphere, &cylinder, &box, &csg};
-    const std::vector<Vec3>& l = *list[int(kind)];
+    const std::vector<Vec3>& l = kind == PrimKind::triangle   ? triangle
+                                 : kind == PrimKind::sphere   ? sphere
+                                 : kind == PrimKind::cylinder ? cylinder
+                                 : kind == PrimKind::box      ? box
+                                                              : csg;
     return prim >= 0 && std::size_t(prim) < l.size() ? l[std::size_t(prim)] : kOpaque;
 }
 

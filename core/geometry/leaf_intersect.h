@@ -146,9 +146,8 @@ bool leaf_packet(const Prims& d, std::uint32_t first, int prims, PrimKind kind, 
                     resolve_csg(d, std::int32_t(i), leaf, prim, k, p);
                     return d.pass.of(PrimKind(k), p);
                 };
-                pass->through =
-                    select(live, pass->through * csg::transmit<K>(d.csg[i], r, live, passes),
-                           pass->through);
+                // (1, 1, 1) in the lanes that are not live: no select needed.
+                pass->through = pass->through * csg::transmit<K>(d.csg[i], r, live, passes);
                 const F zero(0.0f);
                 got = live & (pass->through.x <= zero) & (pass->through.y <= zero) &
                       (pass->through.z <= zero);
