@@ -21,7 +21,10 @@ namespace pips::bvh {
 /// closest hit so far, test its primitives, and no others. (Testing the lanes at inner children
 /// too cost more than it saved: 0.8x on the card pile's camera rays; without the test at leaves,
 /// the loose frustum of shadow rays from spread origins tested 60 triangles per ray on the
-/// 1M-triangle pile instead of ~15.)
+/// 1M-triangle pile instead of ~15.) Closest hits visit children nearest first; any hits push
+/// them in slot order, unsorted, as Embree's occlusion kernels do (the recorded shadow rays of
+/// the card scenes, AVX-512: 1.02-1.07x the rays per second of the sorted order; nearest child
+/// on top, unsorted below it, lost half of that).
 ///
 /// leaf(first, count, kind, live, active, tmax) tests a leaf's primitives for the `live` lanes.
 /// Closest hit: it shrinks tmax per lane and returns whether some lane hit. Any hit: it takes
@@ -89,9 +92,12 @@ template <int K, bool kAny, bool kCount, class LeafFn>
         while (bits) {
             const int c = std::countr_zero(bits);
             bits &= bits - 1;
-            push_by_distance(
-                stack, base, sp,
-                Entry{n.child[c], n.meta[c], dist[c], e.child * 8u + std::uint32_t(c)});
+            const Entry x{n.child[c], n.meta[c], dist[c], e.child * 8u + std::uint32_t(c)};
+            if constexpr (kAny) {
+                stack[sp++] = x;
+            } else {
+                push_by_distance(stack, base, sp, x);
+            }
         }
     }
 }
