@@ -65,19 +65,26 @@ Ray lane_ray(RTCRayN* r, unsigned n, unsigned i) {
             RTCRayN_tfar(r, n, i)};
 }
 
-/// Embree's N rays as one pips packet, for N = W (both SoA with stride N).
-RayK<W> packet_ray(RTCRayN* r) {
-    const float* f = reinterpret_cast<const float*>(r);
-    return {{load<W>(f), load<W>(f + W), load<W>(f + 2 * W)},
-            {load<W>(f + 4 * W), load<W>(f + 5 * W), load<W>(f + 6 * W)},
-            load<W>(f + 3 * W),
-            load<W>(f + 8 * W)};
+/// Lanes [first, first + W) of Embree's N rays (SoA with stride N, N a multiple of W) as one pips
+/// packet: rtcIntersect16 hands an 8-wide build's callbacks two pips packets per call.
+RayK<W> packet_ray(RTCRayN* r, unsigned n, unsigned first) {
+    const float* f = reinterpret_cast<const float*>(r) + first;
+    return {
+        {load_unaligned<W>(f), load_unaligned<W>(f + n), load_unaligned<W>(f + 2 * n)},
+        {load_unaligned<W>(f + 4 * n), load_unaligned<W>(f + 5 * n), load_unaligned<W>(f + 6 * n)},
+        load_unaligned<W>(f + 3 * n),
+        load_unaligned<W>(f + 8 * n)};
 }
 
 vbool<W> valid_lanes(const int* valid) {
     std::uint32_t bits = 0;
     for (int l = 0; l < W; ++l) bits |= std::uint32_t(valid[l] == -1) << l;
     return lane_mask<W>(bits);
+}
+
+/// Whether Embree's N rays go to pips' packet kernels W at a time (else one by one).
+bool in_packets(unsigned n) {
+    return n >= unsigned(W) && n % unsigned(W) == 0;
 }
 
 void store_hit(RTCRayHitN* rh, unsigned n, unsigned i, const Hit& h, unsigned prim,
@@ -98,16 +105,19 @@ void shape_intersect(const RTCIntersectFunctionNArguments* args) {
     const Geometry& s = static_cast<const Geometry*>(args->geometryUserPtr)[args->primID];
     const unsigned n = args->N;
     RTCRayN* r = RTCRayHitN_RayN(args->rayhit, n);
-    if (n == unsigned(W)) {
-        const vbool<W> valid = valid_lanes(args->valid);
-        const HitK<W> h = s.intersect<W>(packet_ray(r), valid);
-        const std::uint32_t bits = movemask(valid & float_mask(h.prim >= vint<W>(0)));
-        for (std::uint32_t b = bits; b; b &= b - 1) {
-            const int l = std::countr_zero(b);
-            Hit one;
-            one.t = lane(h.t, l), one.ng = lane(h.ng, l);
-            one.kind = lane(h.kind, l), one.prim = lane(h.prim, l);
-            store_hit(args->rayhit, n, unsigned(l), one, args->primID, args->context);
+    if (in_packets(n)) {
+        for (unsigned first = 0; first < n; first += unsigned(W)) {
+            const vbool<W> valid = valid_lanes(args->valid + first);
+            if (none(valid)) continue;
+            const HitK<W> h = s.intersect<W>(packet_ray(r, n, first), valid);
+            const std::uint32_t bits = movemask(valid & float_mask(h.prim >= vint<W>(0)));
+            for (std::uint32_t b = bits; b; b &= b - 1) {
+                const int l = std::countr_zero(b);
+                Hit one;
+                one.t = lane(h.t, l), one.ng = lane(h.ng, l);
+                one.kind = lane(h.kind, l), one.prim = lane(h.prim, l);
+                store_hit(args->rayhit, n, first + unsigned(l), one, args->primID, args->context);
+            }
         }
         return;
     }
@@ -121,11 +131,15 @@ void shape_intersect(const RTCIntersectFunctionNArguments* args) {
 void shape_occluded(const RTCOccludedFunctionNArguments* args) {
     const Geometry& s = static_cast<const Geometry*>(args->geometryUserPtr)[args->primID];
     const unsigned n = args->N;
-    if (n == unsigned(W)) {
-        const vbool<W> valid = valid_lanes(args->valid);
-        const std::uint32_t bits = movemask(s.occluded<W>(packet_ray(args->ray), valid));
-        for (std::uint32_t b = bits; b; b &= b - 1)
-            RTCRayN_tfar(args->ray, n, unsigned(std::countr_zero(b))) = -kInf;
+    if (in_packets(n)) {
+        for (unsigned first = 0; first < n; first += unsigned(W)) {
+            const vbool<W> valid = valid_lanes(args->valid + first);
+            if (none(valid)) continue;
+            const std::uint32_t bits =
+                movemask(s.occluded<W>(packet_ray(args->ray, n, first), valid));
+            for (std::uint32_t b = bits; b; b &= b - 1)
+                RTCRayN_tfar(args->ray, n, first + unsigned(std::countr_zero(b))) = -kInf;
+        }
         return;
     }
     for (unsigned i = 0; i < n; ++i)
