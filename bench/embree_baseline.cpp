@@ -149,17 +149,32 @@ void shape_occluded(const RTCOccludedFunctionNArguments* args) {
 
 } // namespace
 
+/// Embree picks its kernels from what the CPU can do; here they are held to what this pips build
+/// was compiled for, so that the 8-wide build on an AVX-512 machine is compared as on an AVX2
+/// machine (Embree's 8-wide AVX2 kernels), not against Embree's 16-wide ones.
+#if defined(__AVX512F__)
+constexpr const char* kEmbreeConfig = nullptr;
+constexpr const char* kEmbreeIsa = "";
+#elif defined(__AVX2__)
+constexpr const char* kEmbreeConfig = "max_isa=avx2";
+constexpr const char* kEmbreeIsa = ", kernels held to AVX2 (this build's ISA)";
+#else
+constexpr const char* kEmbreeConfig = "max_isa=sse4.2";
+constexpr const char* kEmbreeIsa = ", kernels held to SSE4.2 (this build's ISA)";
+#endif
+
 RTCDevice embree_device() {
     static std::once_flag once;
     static RTCDevice device = nullptr;
-    std::call_once(once, [] { device = rtcNewDevice(nullptr); });
+    std::call_once(once, [] { device = rtcNewDevice(kEmbreeConfig); });
     if (!device) throw embree_error("rtcNewDevice", rtcGetDeviceError(nullptr));
     return device;
 }
 
 std::string embree_summary() {
     return std::string("Embree ") + RTC_VERSION_STRING +
-           ", build quality high, not robust, coherent flag on primary and shadow rays";
+           ", build quality high, not robust, coherent flag on primary and shadow rays" +
+           kEmbreeIsa;
 }
 
 EmbreeScene::EmbreeScene(const std::vector<TriangleInput>& triangles) {
