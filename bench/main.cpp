@@ -6,6 +6,9 @@
 //                        (not the table), and exits: a mesh to try --mesh on.
 //   --spatial-splits=on|off  pips' BVHs with or without spatial splits (bvh::Config); the
 //                        default is bvh::Config's (bench/bvh_config.h).
+//   --count SCENE RAYS   traces a seed scene's recorded camera or shadow rays once through each
+//                        kernel and exits: instruction counts under callgrind
+//                        (bench/scene_bench.h, scripts/kernel_counts).
 
 #include <cstdio>
 #include <exception>
@@ -18,12 +21,13 @@
 #include "bench/bvh_config.h"
 #include "bench/card_pile.h"
 #include "bench/mesh_scene.h"
+#include "bench/scene_bench.h"
 #include "bench/trace_bench.h"
 
 int main(int argc, char** argv) {
     std::vector<char*> rest = {argv[0]};
     std::vector<std::string> meshes;
-    std::string pile, obj;
+    std::string pile, obj, count_scene, count_rays;
     bool filtered = false;
     try {
         for (int i = 1; i < argc; ++i) {
@@ -43,6 +47,16 @@ int main(int argc, char** argv) {
                 }
                 continue;
             }
+            if (a == "--count") {
+                if (i + 2 >= argc) {
+                    std::fprintf(stderr, "pips_bench: --count needs a scene and camera|shadow\n");
+                    return 2;
+                }
+                count_scene = argv[i + 1];
+                count_rays = argv[i + 2];
+                i += 2;
+                continue;
+            }
             if (a == "--spatial-splits=on" || a == "--spatial-splits=off") {
                 pips::bench::bvh_config().spatial_splits = a.ends_with("on");
                 continue;
@@ -58,6 +72,7 @@ int main(int argc, char** argv) {
             filtered |= a.rfind("--benchmark_filter", 0) == 0;
             rest.push_back(argv[i]);
         }
+        if (!count_scene.empty()) return pips::bench::count_scene_rays(count_scene, count_rays);
         if (!obj.empty()) {
             const pips::bench::CardPile& p = pips::bench::cached_card_pile(pile);
             // The table's two triangles come last: a mesh framed on its own is the cards alone.

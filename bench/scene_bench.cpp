@@ -15,7 +15,10 @@
 // Checked before timing, as the card-pile trace benchmarks are (bench/trace_check.h): pips'
 // kernels against the scalar reference exactly, Embree to 0.01% of the hit count.
 
+#include "bench/scene_bench.h"
+
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -28,6 +31,7 @@
 
 #include "bench/bvh_config.h"
 #include "bench/embree_baseline.h"
+#include "bench/pinned_thread.h"
 #include "bench/trace_check.h"
 #include "core/render/ray_log.h"
 #include "core/render/render.h"
@@ -254,6 +258,7 @@ void trace_benchmark(benchmark::State& state, const std::string& name, Rays set,
     for (std::size_t k = s0; k < s1; ++k) share += r.streams[k].size();
     Results out(r.rays.padded_size());
     StreamResults scratch;
+    const PinnedThread pin(state.threads() == 1);
     for (auto _ : state) {
         trace(*s, set, kernel, s0, s1, out, scratch);
         benchmark::ClobberMemory();
@@ -345,6 +350,25 @@ void build_embree(benchmark::State& state, const std::string& name) {
 }
 #endif
 
+// One pass of a kernel over every recorded stream, for --count: each in a function of its own,
+// which callgrind names.
+[[gnu::noinline]] void counted_pips1(const SceneData& s, Rays set, Results& out,
+                                     StreamResults& scratch) {
+    trace(s, set, Kernel::pips1, 0, s.replay[int(set)].streams.size(), out, scratch);
+}
+[[gnu::noinline]] void counted_pipsK(const SceneData& s, Rays set, Results& out,
+                                     StreamResults& scratch) {
+    trace(s, set, Kernel::pipsK, 0, s.replay[int(set)].streams.size(), out, scratch);
+}
+[[gnu::noinline]] void counted_embree1(const SceneData& s, Rays set, Results& out,
+                                       StreamResults& scratch) {
+    trace(s, set, Kernel::embree1, 0, s.replay[int(set)].streams.size(), out, scratch);
+}
+[[gnu::noinline]] void counted_embree16(const SceneData& s, Rays set, Results& out,
+                                        StreamResults& scratch) {
+    trace(s, set, Kernel::embree16, 0, s.replay[int(set)].streams.size(), out, scratch);
+}
+
 bool register_scene_benchmarks() {
     for (const std::string& name : scene::seed_scene_names()) {
         const std::string prefix = "scene/" + name + "/";
@@ -372,5 +396,40 @@ bool register_scene_benchmarks() {
 [[maybe_unused]] const bool registered = register_scene_benchmarks();
 
 } // namespace
+
+int count_scene_rays(const std::string& scene, const std::string& set_name) {
+    const Rays* set = nullptr;
+    for (const Rays& r : kRays)
+        if (set_name == name_of(r) && r != Rays::secondary) set = &r;
+    if (!set) {
+        std::fprintf(stderr, "pips_bench: --count: rays must be camera or shadow, not '%s'\n",
+                     set_name.c_str());
+        return 1;
+    }
+    try {
+        const SceneData& s = scene_data(scene);
+        for (Kernel kernel : kKernels)
+            if (const Verdict& v = verdict(scene, *set, kernel); !v.error.empty()) {
+                std::fprintf(stderr, "pips_bench: --count %s %s: %s: %s\n", scene.c_str(),
+                             set_name.c_str(), name_of(kernel), v.error.c_str());
+                return 1;
+            }
+        const Replay& r = s.replay[int(*set)];
+        Results out(r.rays.padded_size());
+        StreamResults scratch;
+        counted_pips1(s, *set, out, scratch);
+        counted_pipsK(s, *set, out, scratch);
+#if defined(PIPS_HAVE_EMBREE)
+        counted_embree1(s, *set, out, scratch);
+        counted_embree16(s, *set, out, scratch);
+#endif
+        std::printf("rays %zu\n", r.count);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "pips_bench: --count %s %s: %s\n", scene.c_str(), set_name.c_str(),
+                     e.what());
+        return 1;
+    }
+    return 0;
+}
 
 } // namespace pips::bench

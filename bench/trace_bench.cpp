@@ -27,6 +27,7 @@
 #include "bench/card_pile.h"
 #include "bench/embree_baseline.h"
 #include "bench/mesh_scene.h"
+#include "bench/pinned_thread.h"
 #include "bench/ray_sets.h"
 #include "bench/trace_check.h"
 #include "core/error.h"
@@ -223,6 +224,7 @@ void trace_benchmark(benchmark::State& state, std::string_view scene, RaySet set
     const std::size_t first = share_begin(state.thread_index());
     const std::size_t last = share_begin(state.thread_index() + 1);
     Results out(rays.padded_size());
+    const PinnedThread pin(state.threads() == 1);
     for (auto _ : state) {
         trace(*s, set, kernel, first, last, out);
         benchmark::ClobberMemory();
