@@ -19,6 +19,14 @@ if(PIPS_BUILD_TESTS)
   add_test(NAME bench_mesh COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/bench/mesh_bench_test.py
     $<TARGET_FILE:pips_bench> ${CMAKE_CURRENT_BINARY_DIR}/mesh_test)
   set_tests_properties(bench_mesh PROPERTIES TIMEOUT 600)
+  # pips_bench --count (scripts/kernel_counts): one checked pass of each kernel over a scene's
+  # recorded rays, the count of rays printed; a ray set it does not know is one error.
+  add_test(NAME bench_count COMMAND $<TARGET_FILE:pips_bench> --count twocards shadow)
+  set_tests_properties(bench_count PROPERTIES PASS_REGULAR_EXPRESSION "^rays [1-9][0-9]*\n$"
+    TIMEOUT 300)
+  add_test(NAME bench_count_bad_rays COMMAND $<TARGET_FILE:pips_bench> --count twocards mirror)
+  set_tests_properties(bench_count_bad_rays PROPERTIES
+    PASS_REGULAR_EXPRESSION "rays must be camera or shadow, not 'mirror'" TIMEOUT 60)
 endif()
 
 # Instruction counts of one trace pass with and without spatial splits (docs/bvh.md):
