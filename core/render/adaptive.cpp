@@ -25,8 +25,11 @@ namespace {
 constexpr int kMaxDepth = 5; ///< 4^5 = 1024 samples per pixel: regions of 1/32 pixel
 constexpr int kBlock = 4;    ///< samples are batched in 4x4 blocks of cells
 /// Samples of a batch below pixel size: shaded here, and for RemoteShade (fewer, larger
-/// messages).
-constexpr std::size_t kShadeBatch = 1024;
+/// messages). 256 rather than 1024: a level's last batch keeps one thread busy while the other
+/// waits, and a batch's streams stay in cache; default renders of the four card scenes at
+/// 320x240 with 2 threads took 0.96-0.97x the time (same images), --spp 16 0.98-0.99x, and 128
+/// gained nothing more (docs/benchmarks.md, "The adaptive sampler's batches").
+constexpr std::size_t kShadeBatch = 256;
 constexpr std::size_t kRemoteBatch = 2048;
 /// Most new samples below pixel size held at once (a slab): about 80 bytes each.
 constexpr std::size_t kSlab = std::size_t(1) << 18;
