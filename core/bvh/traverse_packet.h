@@ -24,7 +24,9 @@ namespace pips::bvh {
 /// 1M-triangle pile instead of ~15.) Closest hits visit children nearest first; any hits push
 /// them in slot order, unsorted, as Embree's occlusion kernels do (the recorded shadow rays of
 /// the card scenes, AVX-512: 1.02-1.07x the rays per second of the sorted order; nearest child
-/// on top, unsorted below it, lost half of that).
+/// on top, unsorted below it, lost half of that). The child to visit next stays in hand rather
+/// than going through the stack: 1.00-1.05x camera and 1.02-1.05x shadow rays per second on the
+/// recorded rays, AVX-512 and the 8-wide build alike.
 ///
 /// leaf(first, count, kind, live, active, tmax) tests a leaf's primitives for the `live` lanes.
 /// Closest hit: it shrinks tmax per lane and returns whether some lane hit. Any hit: it takes
@@ -47,58 +49,78 @@ template <int K, bool kAny, bool kCount, class LeafFn>
     // Each visited level pops one entry and pushes at most eight; trees are at most kMaxDepth deep.
     Entry stack[kMaxDepth * kWide];
     int sp = 0;
-    stack[sp++] = {0, 0, -kInf, 0};
-    while (sp > 0) {
-        const Entry e = stack[--sp];
-        if (e.near > far_bound) continue;
-        if (e.meta != 0) {
-            // The lanes whose own box test accepts the leaf, tested now rather than when it was
-            // pushed: with the closest hits found since, against a shorter tmax, and not at all
-            // for a leaf the frustum's far bound has culled by then.
-            const WideNode& parent = nodes[e.box >> 3];
-            const int c = int(e.box & 7u);
-            const float clo[3] = {parent.lo_x[c], parent.lo_y[c], parent.lo_z[c]};
-            const float chi[3] = {parent.hi_x[c], parent.hi_y[c], parent.hi_z[c]};
-            const vbool<K> live = active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax);
-            if (none(live)) continue;
-            const int count = int(e.meta & 0xffu);
-            if constexpr (kCount) {
-                stats->packet_steps += 1;
-                stats->active_lanes += std::uint64_t(pips::count(live));
-                stats->prim_tests += std::uint64_t(count) * std::uint64_t(pips::count(live));
-            }
-            if (leaf(e.child, count, (e.meta >> 8) & 0xffu, live, active, tmax)) {
-                // Any hit: no lane left. Closest hit: the bound tightens only after a hit.
-                if constexpr (kAny)
-                    return;
-                else
-                    far_bound = reduce_max(select(active, tmax, ninf));
-            }
-            continue;
-        }
-        const WideNode& n = nodes[e.child];
-        if constexpr (kCount) {
-            stats->packet_steps += 1;
-            stats->node_visits += std::uint64_t(pips::count(active));
-            stats->active_lanes += std::uint64_t(pips::count(active));
-        }
-        vfloat<kWide> near;
-        std::uint32_t bits = frustum.hit_children(n, far_bound, near);
-        if (!bits) continue;
-        alignas(32) float dist[kWide];
-        store(dist, near);
-        // Push the hit children farthest first, nearest on top.
-        const int base = sp;
-        while (bits) {
-            const int c = std::countr_zero(bits);
-            bits &= bits - 1;
-            const Entry x{n.child[c], n.meta[c], dist[c], e.child * 8u + std::uint32_t(c)};
-            if constexpr (kAny) {
-                stack[sp++] = x;
+    // The entry in hand: the root, then the child a node's test picks to visit next (it never
+    // goes through the stack), else the top of the stack.
+    Entry e{0, 0, -kInf, 0};
+    for (;;) {
+        if (e.near <= far_bound) {
+            if (e.meta != 0) {
+                // The lanes whose own box test accepts the leaf, tested now rather than when it
+                // was pushed: with the closest hits found since, against a shorter tmax, and not
+                // at all for a leaf the frustum's far bound has culled by then.
+                const WideNode& parent = nodes[e.box >> 3];
+                const int c = int(e.box & 7u);
+                const float clo[3] = {parent.lo_x[c], parent.lo_y[c], parent.lo_z[c]};
+                const float chi[3] = {parent.hi_x[c], parent.hi_y[c], parent.hi_z[c]};
+                const vbool<K> live =
+                    active & box_hit<K>(clo, chi, rays.org, rdir, rays.tmin, tmax);
+                const int count = int(e.meta & 0xffu);
+                if (any(live)) {
+                    if constexpr (kCount) {
+                        stats->packet_steps += 1;
+                        stats->active_lanes += std::uint64_t(pips::count(live));
+                        stats->prim_tests +=
+                            std::uint64_t(count) * std::uint64_t(pips::count(live));
+                    }
+                    if (leaf(e.child, count, (e.meta >> 8) & 0xffu, live, active, tmax)) {
+                        // Any hit: no lane left. Closest hit: the bound tightens only after a
+                        // hit.
+                        if constexpr (kAny)
+                            return;
+                        else
+                            far_bound = reduce_max(select(active, tmax, ninf));
+                    }
+                }
             } else {
-                push_by_distance(stack, base, sp, x);
+                const WideNode& n = nodes[e.child];
+                if constexpr (kCount) {
+                    stats->packet_steps += 1;
+                    stats->node_visits += std::uint64_t(pips::count(active));
+                    stats->active_lanes += std::uint64_t(pips::count(active));
+                }
+                vfloat<kWide> near;
+                std::uint32_t bits = frustum.hit_children(n, far_bound, near);
+                if (bits) {
+                    alignas(32) float dist[kWide];
+                    store(dist, near);
+                    // The child to visit next: for closest hits the nearest (of equal ones the
+                    // last slot), for any hits the last slot. The others go on the stack,
+                    // closest hits farthest first, so that they pop nearest first.
+                    int next = 31 - std::countl_zero(bits);
+                    if constexpr (!kAny) {
+                        next = std::countr_zero(bits);
+                        for (std::uint32_t b = bits & (bits - 1); b; b &= b - 1)
+                            if (const int c = std::countr_zero(b); dist[c] <= dist[next]) next = c;
+                    }
+                    bits &= ~(1u << next);
+                    const int base = sp;
+                    for (; bits; bits &= bits - 1) {
+                        const int c = std::countr_zero(bits);
+                        const Entry x{n.child[c], n.meta[c], dist[c],
+                                      e.child * 8u + std::uint32_t(c)};
+                        if constexpr (kAny)
+                            stack[sp++] = x;
+                        else
+                            push_by_distance(stack, base, sp, x);
+                    }
+                    e = {n.child[next], n.meta[next], dist[next],
+                         e.child * 8u + std::uint32_t(next)};
+                    continue;
+                }
             }
         }
+        if (sp == 0) return;
+        e = stack[--sp];
     }
 }
 
