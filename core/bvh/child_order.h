@@ -27,19 +27,19 @@ template <class Entry>
     stack[k] = x;
 }
 
-/// One ray's next step from node n, whose hit children are the bits (at least one) with entry
-/// distances dist: the nearest becomes cur (the node in hand, kept in registers), the others go
-/// on the stack. The common cases, one or two children hit, need no sorting.
-[[gnu::always_inline]] inline void take_nearest(const WideNode& n, std::uint32_t bits,
-                                                const float dist[kWide], ChildEntry& cur,
-                                                ChildEntry* stack, int& sp) {
-    int c = std::countr_zero(bits);
+/// The next step from a node whose hit children are the bits (at least one), make(c) being the
+/// stack entry of slot c (an entry has a `near` distance): the nearest becomes cur (the entry in
+/// hand, kept in registers), the others go on the stack farthest first, so that they pop nearest
+/// first; of equal distances the earlier slot goes first. The common cases, one or two children
+/// hit, need no sorting. The single-ray and packet kernels' closest hits both step so.
+template <class Entry, class Make>
+[[gnu::always_inline]] inline void take_nearest(std::uint32_t bits, Entry& cur, Entry* stack,
+                                                int& sp, Make&& make) {
+    cur = make(std::countr_zero(bits));
     bits &= bits - 1;
-    cur = {n.child[c], n.meta[c], dist[c]};
     if (!bits) return; // one child hit: go straight on
-    c = std::countr_zero(bits);
+    Entry other = make(std::countr_zero(bits));
     bits &= bits - 1;
-    ChildEntry other{n.child[c], n.meta[c], dist[c]};
     if (other.near < cur.near) std::swap(other, cur);
     if (!bits) { // two: the nearer next, the other on the stack
         stack[sp++] = other;
@@ -49,12 +49,21 @@ template <class Entry>
     const int base = sp;
     stack[sp++] = other;
     do {
-        c = std::countr_zero(bits);
+        Entry x = make(std::countr_zero(bits));
         bits &= bits - 1;
-        ChildEntry x{n.child[c], n.meta[c], dist[c]};
         if (x.near < cur.near) std::swap(x, cur);
         push_by_distance(stack, base, sp, x);
     } while (bits);
+}
+
+/// take_nearest for any hits, which need no order (as Embree's occlusion kernels): the last hit
+/// slot in hand, the others pushed in slot order.
+template <class Entry, class Make>
+[[gnu::always_inline]] inline void take_in_slot_order(std::uint32_t bits, Entry& cur, Entry* stack,
+                                                      int& sp, Make&& make) {
+    const int last = 31 - std::countl_zero(bits);
+    for (bits &= ~(1u << last); bits; bits &= bits - 1) stack[sp++] = make(std::countr_zero(bits));
+    cur = make(last);
 }
 
 } // namespace pips::bvh

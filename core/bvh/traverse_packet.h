@@ -46,7 +46,7 @@ template <int K, bool kAny, bool kCount, class LeafFn>
         float near;
         std::uint32_t box; ///< a leaf's box: its parent's wide index times 8 plus its slot
     };
-    // Each visited level pops one entry and pushes at most eight; trees are at most kMaxDepth deep.
+    // Each visited level pushes at most seven children; trees are at most kMaxDepth deep.
     Entry stack[kMaxDepth * kWide];
     int sp = 0;
     // The entry in hand: the root, then the child a node's test picks to visit next (it never
@@ -89,32 +89,17 @@ template <int K, bool kAny, bool kCount, class LeafFn>
                     stats->active_lanes += std::uint64_t(pips::count(active));
                 }
                 vfloat<kWide> near;
-                std::uint32_t bits = frustum.hit_children(n, far_bound, near);
-                if (bits) {
+                if (const std::uint32_t bits = frustum.hit_children(n, far_bound, near)) {
                     alignas(32) float dist[kWide];
                     store(dist, near);
-                    // The child to visit next: for closest hits the nearest (of equal ones the
-                    // last slot), for any hits the last slot. The others go on the stack,
-                    // closest hits farthest first, so that they pop nearest first.
-                    int next = 31 - std::countl_zero(bits);
-                    if constexpr (!kAny) {
-                        next = std::countr_zero(bits);
-                        for (std::uint32_t b = bits & (bits - 1); b; b &= b - 1)
-                            if (const int c = std::countr_zero(b); dist[c] <= dist[next]) next = c;
-                    }
-                    bits &= ~(1u << next);
-                    const int base = sp;
-                    for (; bits; bits &= bits - 1) {
-                        const int c = std::countr_zero(bits);
-                        const Entry x{n.child[c], n.meta[c], dist[c],
-                                      e.child * 8u + std::uint32_t(c)};
-                        if constexpr (kAny)
-                            stack[sp++] = x;
-                        else
-                            push_by_distance(stack, base, sp, x);
-                    }
-                    e = {n.child[next], n.meta[next], dist[next],
-                         e.child * 8u + std::uint32_t(next)};
+                    const std::uint32_t boxes = e.child * 8u; // e is overwritten below
+                    const auto make = [&](int c) {
+                        return Entry{n.child[c], n.meta[c], dist[c], boxes + std::uint32_t(c)};
+                    };
+                    if constexpr (kAny)
+                        take_in_slot_order(bits, e, stack, sp, make);
+                    else
+                        take_nearest(bits, e, stack, sp, make);
                     continue;
                 }
             }

@@ -42,7 +42,9 @@ template <bool kAny, bool kCount, class LeafFn>
             if (const std::uint32_t bits = wray.hit_children(n, ray.tmax, near)) {
                 alignas(32) float dist[kWide];
                 store(dist, near);
-                take_nearest(n, bits, dist, cur, stack, sp);
+                take_nearest(bits, cur, stack, sp, [&](int c) {
+                    return ChildEntry{n.child[c], n.meta[c], dist[c]};
+                });
                 continue;
             }
         }
