@@ -16,6 +16,27 @@ namespace pips {
 /// Lanes of one ray's leaf test against a leaf's triangles (leaves hold at most 8 by default).
 inline constexpr int kLeafLanes = 8;
 
+/// One ray against the triangles [i, i + n) of a leaf, up to kLeafLanes of them in one test (the
+/// coordinate arrays are padded so that the loads stay inside them); tri.tmax bounds the hits.
+template <class Prims>
+[[gnu::always_inline]] inline TriangleHit<kLeafLanes>
+triangle_block(const Prims& d, std::size_t i, int n, const TriangleRay<1>& tri) {
+    using V = Vec3v<kLeafLanes>;
+    const V a{load_unaligned<kLeafLanes>(&d.x0[i]), load_unaligned<kLeafLanes>(&d.y0[i]),
+              load_unaligned<kLeafLanes>(&d.z0[i])};
+    const V b{load_unaligned<kLeafLanes>(&d.x1[i]), load_unaligned<kLeafLanes>(&d.y1[i]),
+              load_unaligned<kLeafLanes>(&d.z1[i])};
+    const V c{load_unaligned<kLeafLanes>(&d.x2[i]), load_unaligned<kLeafLanes>(&d.y2[i]),
+              load_unaligned<kLeafLanes>(&d.z2[i])};
+    return intersect_triangles<kLeafLanes>(tri, first_lanes<kLeafLanes>(n), a, b, c);
+}
+
+/// The closest of a block's hits (some lane hit): its lane, the first of equal distances.
+inline int nearest_lane(const TriangleHit<kLeafLanes>& h, float& t) {
+    t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
+    return std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
+}
+
 /// One ray against the primitives [first, first + count) of `kind`; ray.tmax shrinks to each
 /// closer hit. Returns whether anything was hit (for kAny: at the first hit). The hit's prim and
 /// kind refer to the kind arrays (leaf order) until finish_hit maps them to input ids.
@@ -24,23 +45,14 @@ bool leaf_hit1(const Prims& d, std::uint32_t first, int count, PrimKind kind, Ra
                TriangleRay<1>& tri, Hit& hit) {
     bool found = false;
     if (kind == PrimKind::triangle) {
-        // Eight triangles per test: the arrays are padded so the loads stay inside them.
         for (int j = 0; j < count; j += kLeafLanes) {
             const std::size_t i = first + std::size_t(j);
-            using V = Vec3v<kLeafLanes>;
-            const V a{load_unaligned<kLeafLanes>(&d.x0[i]), load_unaligned<kLeafLanes>(&d.y0[i]),
-                      load_unaligned<kLeafLanes>(&d.z0[i])};
-            const V b{load_unaligned<kLeafLanes>(&d.x1[i]), load_unaligned<kLeafLanes>(&d.y1[i]),
-                      load_unaligned<kLeafLanes>(&d.z1[i])};
-            const V c{load_unaligned<kLeafLanes>(&d.x2[i]), load_unaligned<kLeafLanes>(&d.y2[i]),
-                      load_unaligned<kLeafLanes>(&d.z2[i])};
             tri.tmax = ray.tmax;
-            const auto h =
-                intersect_triangles<kLeafLanes>(tri, first_lanes<kLeafLanes>(count - j), a, b, c);
+            const TriangleHit<kLeafLanes> h = triangle_block(d, i, count - j, tri);
             if (none(h.hit)) continue;
             if constexpr (kAny) return true;
-            const float t = reduce_min(select(h.hit, h.t, vfloat<kLeafLanes>(kInf)));
-            const int l = std::countr_zero(movemask(h.hit & (h.t == vfloat<kLeafLanes>(t))));
+            float t;
+            const int l = nearest_lane(h, t);
             ray.tmax = t;
             hit.t = t, hit.u = lane(h.u, l), hit.v = lane(h.v, l);
             hit.prim = std::int32_t(i) + l;
@@ -94,17 +106,84 @@ struct Passing {
     vbool<K> redo;
 };
 
+/// Whether a triangle leaf is cheaper tested ray by ray, each live lane against up to
+/// kLeafLanes triangles at once, than as a packet, all K lanes against one triangle at a time:
+/// a leaf most of whose lanes missed its box (the frustum of a packet is looser than its rays)
+/// costs the packet as many tests as it has triangles. kLaneCost is what one ray's block test
+/// costs, lane extraction and write-back included, in packet tests: measured, not derived
+/// (docs/bvh.md, "Leaves ray by ray").
+inline constexpr int kLaneCost = 2;
+inline bool leaf_by_lanes(int triangles, int live) {
+    return live * ((triangles + kLeafLanes - 1) / kLeafLanes) * kLaneCost < triangles;
+}
+
+/// leaf_packet's triangle leaf, ray by ray (leaf_by_lanes): each live lane is the single-ray
+/// kernel's leaf test (triangle_block, the same arithmetic and the same hit), written back into
+/// its lane. Out of line, so that the packet leaf loop around the call keeps its registers.
+template <int K, bool kAny, bool kThrough, class Prims>
+[[gnu::noinline]] bool leaf_lanes(const Prims& d, std::uint32_t first, int prims,
+                                  const TriangleRay<K>& tri, const vbool<K>& live, vbool<K>& active,
+                                  vfloat<K>& tmax, HitK<K>& hit, vbool<K>& occluded,
+                                  Passing<K>* pass) {
+    using F = vfloat<K>;
+    bool shrank = false;
+    for (std::uint32_t bits = movemask(live); bits; bits &= bits - 1) {
+        const int l = std::countr_zero(bits);
+        TriangleRay<1> one = TriangleRay<1>::lane_of(tri, l);
+        one.tmax = lane(tmax, l);
+        int best = -1;
+        float u = 0, v = 0;
+        for (int j = 0; j < prims; j += kLeafLanes) {
+            const std::size_t i = first + std::size_t(j);
+            const TriangleHit<kLeafLanes> h = triangle_block(d, i, prims - j, one);
+            if (none(h.hit)) continue;
+            if constexpr (kAny) {
+                best = int(i) + std::countr_zero(movemask(h.hit)); // the first, as the packet's
+                break;
+            } else {
+                const int k = nearest_lane(h, one.tmax);
+                best = int(i) + k, u = lane(h.u, k), v = lane(h.v, k);
+            }
+        }
+        if (best < 0) continue;
+        const vbool<K> m = lane_mask<K>(1u << l);
+        if constexpr (kAny) {
+            if constexpr (kThrough) {
+                const Vec3& f = d.triangle_pass[std::size_t(best)];
+                if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) pass->redo = pass->redo | m;
+            }
+            occluded = occluded | m;
+            active = active & !m;
+        } else {
+            tmax = select(m, F(one.tmax), tmax);
+            hit.t = select(m, F(one.tmax), hit.t);
+            hit.u = select(m, F(u), hit.u);
+            hit.v = select(m, F(v), hit.v);
+            hit.ng = select(m, Vec3v<K>(d.normal[std::size_t(best)]), hit.ng);
+            hit.prim = select(m, vint<K>(best), hit.prim);
+            hit.kind = select(m, vint<K>(std::int32_t(PrimKind::triangle)), hit.kind);
+            shrank = true;
+        }
+    }
+    if constexpr (kAny) return none(active);
+    return shrank;
+}
+
 /// K rays against the primitives [first, first + prims) of `kind`; `live` are the lanes that
 /// may reach them. Closest hit: tmax and hit shrink per lane; returns whether some lane hit. Any
 /// hit: occluded lanes join `occluded` and leave `active`; returns true when no active lane is
 /// left. Hits keep the unnormalized normal and leaf-order ids until finish_packet. With
 /// kThrough (an any-hit traversal for Geometry::transmit), a CSG tree's boundaries multiply the
 /// lanes' pass->through and occlude only the lanes it leaves dark, and a transparent surface of
-/// another kind ends its lanes as pass->redo.
+/// another kind ends its lanes as pass->redo. A triangle leaf that few lanes reach goes ray by
+/// ray (leaf_lanes).
 template <int K, bool kAny, class Prims, bool kThrough = false>
 bool leaf_packet(const Prims& d, std::uint32_t first, int prims, PrimKind kind, const RayK<K>& rays,
                  TriangleRay<K>& tri, vbool<K> live, vbool<K>& active, vfloat<K>& tmax,
                  HitK<K>& hit, vbool<K>& occluded, Passing<K>* pass = nullptr) {
+    if (kind == PrimKind::triangle && leaf_by_lanes(prims, count(live)))
+        return leaf_lanes<K, kAny, kThrough>(d, first, prims, tri, live, active, tmax, hit,
+                                             occluded, pass);
     bool shrank = false;
     using F = vfloat<K>;
     // With one permutation for all lanes (coherent packets), the coordinate arrays are picked

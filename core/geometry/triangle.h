@@ -46,6 +46,21 @@ struct TriangleRay {
         sz = vfloat<K>(1.0f) / dz;
     }
 
+    TriangleRay() = default; ///< unset: lane_of fills one in
+
+    /// Lane l of a packet's constants, for one ray (K = 1) tested on its own: the same numbers
+    /// the packet's lane holds, so its hits are the packet lane's and the single-ray kernel's.
+    template <int P>
+    static TriangleRay lane_of(const TriangleRay<P>& r, int l) {
+        static_assert(K == 1);
+        TriangleRay one;
+        one.org = lane(r.org, l);
+        one.kx = lane(r.kx, l), one.ky = lane(r.ky, l), one.kz = lane(r.kz, l);
+        one.sx = lane(r.sx, l), one.sy = lane(r.sy, l), one.sz = lane(r.sz, l);
+        one.tmin = lane(r.tmin, l), one.tmax = lane(r.tmax, l);
+        return one;
+    }
+
     /// Looks for one permutation shared by the active lanes (see uniform_kz).
     void use_uniform_permutation(const vbool<K>& active) {
         uniform_kx = uniform_ky = uniform_kz = -1;
@@ -135,12 +150,14 @@ template <int K>
 /// to the ray origin, already permuted to (kx, ky, kz). In the ray's sheared space the edge
 /// functions U, V, W decide inside/outside with consistent rounding on shared edges, so no ray
 /// slips through a mesh between two triangles; where an edge function rounds to exactly 0 it is
-/// recomputed in double, as the paper prescribes. Both faces are hit.
+/// recomputed in double, as the paper prescribes. Both faces are hit. Always inlined: where GCC
+/// kept it out of line (the packet any-hit leaf loop, once the leaf had a second caller of the
+/// test), the call and its spilled arguments cost 6-16% of the packet shadow rays' rate.
 template <int K>
-inline TriangleHit<K> watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const Vec3v<K>& c,
-                                     const vfloat<K>& sx, const vfloat<K>& sy, const vfloat<K>& sz,
-                                     const vfloat<K>& tmin, const vfloat<K>& tmax,
-                                     const vbool<K>& active) {
+[[gnu::always_inline]] inline TriangleHit<K>
+watertight_hit(const Vec3v<K>& a, const Vec3v<K>& b, const Vec3v<K>& c, const vfloat<K>& sx,
+               const vfloat<K>& sy, const vfloat<K>& sz, const vfloat<K>& tmin,
+               const vfloat<K>& tmax, const vbool<K>& active) {
     using F = vfloat<K>;
     const F ax = fma(-sx, a.z, a.x), ay = fma(-sy, a.z, a.y);
     const F bx = fma(-sx, b.z, b.x), by = fma(-sy, b.z, b.y);
