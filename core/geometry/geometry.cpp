@@ -388,21 +388,26 @@ void Geometry::transmit(const RayStream& rays, std::vector<Vec3>& through,
     redo.assign(rays.padded_size(), 0);
     thread_local OctantBins bins;
     const bool binned = bins.bin(rays);
-    const RayStream& traced = binned ? bins.rays : rays;
-    for (std::size_t i = 0; i < traced.size(); i += W) {
+    // The packet at i of `traced`, its results to the stream's rays index(i + l).
+    auto trace = [&](const RayStream& traced, std::size_t i, auto&& index) {
         Passing<W> pass;
         transmit_packet<W>(*data_, traced.packet<W>(i), traced.active<W>(i), pass);
         alignas(64) float x[W], y[W], z[W];
         store(x, pass.through.x), store(y, pass.through.y), store(z, pass.through.z);
         const std::uint32_t again = movemask(pass.redo);
         for (int l = 0; l < W && i + std::size_t(l) < traced.size(); ++l) {
-            const std::uint32_t from = binned ? bins.source[i + std::size_t(l)] : 0u;
-            if (from == ~0u) continue; // padding of an octant's group
-            const std::size_t j = binned ? from : i + std::size_t(l);
+            const std::uint32_t j = index(i + std::size_t(l));
+            if (j == ~0u) continue; // padding of an octant's group
             through[j] = {x[l], y[l], z[l]};
             redo[j] = (again >> l) & 1u;
         }
-    }
+    };
+    for (std::size_t i = 0; i < rays.size(); i += W)
+        if (!binned || !bins.mixed[i / W])
+            trace(rays, i, [](std::size_t j) { return std::uint32_t(j); });
+    if (binned)
+        for (std::size_t i = 0; i < bins.rays.size(); i += W)
+            trace(bins.rays, i, [&](std::size_t j) { return bins.source[j]; });
 }
 
 AABB Geometry::bounds() const {

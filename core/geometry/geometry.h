@@ -67,9 +67,9 @@ public:
                       bvh::TraversalStats* stats = nullptr) const;
 
     /// Whole streams, packet by packet (rays that are padding stay misses); the results are
-    /// sized to rays.padded_size(). A stream whose rays point into several octants is traced
-    /// regrouped by octant (each group padded to whole packets), so that packets straddling a
-    /// sign change of a direction component stay coherent instead of going one ray at a time.
+    /// sized to rays.padded_size(). The rays of packets that straddle a sign change of a
+    /// direction component are traced regrouped by octant (each group padded to whole packets),
+    /// so that they stay coherent instead of going one ray at a time; the other packets in place.
     void intersect(const RayStream& rays, HitStream& hits,
                    bvh::TraversalStats* stats = nullptr) const;
     void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded,

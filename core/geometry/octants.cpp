@@ -1,24 +1,47 @@
 #include "core/geometry/octants.h"
 
-#include <cmath>
+#include <bit>
 #include <limits>
 
 namespace pips {
 
-bool OctantBins::bin(const RayStream& in) {
-    const std::size_t n = in.size();
-    std::size_t counts[8] = {};
-    thread_local std::vector<std::uint8_t> octant;
-    octant.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const int o = int(std::signbit(in.dx[i])) | int(std::signbit(in.dy[i])) << 1 |
-                      int(std::signbit(in.dz[i])) << 2;
-        octant[i] = std::uint8_t(o);
-        ++counts[o];
+namespace {
+
+/// Per lane of the packet at i, the octant of its direction (bit k set where component k is
+/// negative, -0 included, as safe_rcp keeps the sign), as three lane masks.
+struct OctantBits {
+    std::uint32_t neg[3];
+
+    OctantBits(const RayStream& in, std::size_t i, std::uint32_t live) {
+        const float* d[3] = {&in.dx[i], &in.dy[i], &in.dz[i]};
+        for (int k = 0; k < 3; ++k)
+            neg[k] = movemask(copysign(vfloat<W>(1.0f), load<W>(d[k])) < vfloat<W>(0.0f)) & live;
     }
-    int used = 0;
-    for (std::size_t c : counts) used += c > 0;
-    if (used <= 1) return false;
+    bool mixed(std::uint32_t live) const {
+        for (const std::uint32_t n : neg)
+            if (n != 0 && n != live) return true;
+        return false;
+    }
+    int octant(int l) const {
+        return int(neg[0] >> l & 1u) | int(neg[1] >> l & 1u) << 1 | int(neg[2] >> l & 1u) << 2;
+    }
+};
+
+} // namespace
+
+bool OctantBins::bin(const RayStream& in) {
+    const std::size_t n = in.size(), packets = (n + W - 1) / W;
+    mixed.assign(packets, 0);
+    std::size_t counts[8] = {};
+    bool any = false;
+    for (std::size_t p = 0; p < packets; ++p) {
+        const std::uint32_t live = movemask(in.active<W>(p * W));
+        const OctantBits bits(in, p * W, live);
+        if (!bits.mixed(live)) continue;
+        mixed[p] = 1, any = true;
+        for (std::uint32_t m = live; m; m &= m - 1) ++counts[bits.octant(std::countr_zero(m))];
+    }
+    if (!any) return false;
     std::size_t start[8];
     std::size_t total = 0;
     for (int o = 0; o < 8; ++o) {
@@ -26,7 +49,15 @@ bool OctantBins::bin(const RayStream& in) {
         total += (counts[o] + W - 1) / W * W;
     }
     source.assign(total, ~0u);
-    for (std::size_t i = 0; i < n; ++i) source[start[octant[i]]++] = std::uint32_t(i);
+    for (std::size_t p = 0; p < packets; ++p) {
+        if (!mixed[p]) continue;
+        const std::uint32_t live = movemask(in.active<W>(p * W));
+        const OctantBits bits(in, p * W, live);
+        for (std::uint32_t m = live; m; m &= m - 1) {
+            const int l = std::countr_zero(m);
+            source[start[bits.octant(l)]++] = std::uint32_t(p * W + std::size_t(l));
+        }
+    }
     rays.clear();
     rays.reserve(total);
     const float nan = std::numeric_limits<float>::quiet_NaN();

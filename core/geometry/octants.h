@@ -26,14 +26,18 @@ bool coherent(const RayK<K>& rays, const vbool<K>& active) {
     return true;
 }
 
-/// A stream's rays regrouped by the octant of their direction, so that packets that would mix
-/// octants (and fall back to single rays) are coherent: each octant's rays in their own order,
-/// each group padded to whole packets of W with rays that trace nothing (NaN origin).
+/// The rays of a stream's packets (W rays each) that mix octants, regrouped by the octant of
+/// their direction, so that they too are traced as coherent packets instead of one ray at a time:
+/// each octant's rays in their stream order, each group padded to whole packets of W with rays
+/// that trace nothing (NaN origin). The coherent packets stay where they are and are traced in
+/// place: copying every ray of a stream into octant groups and its hits back cost 4-5% of a
+/// camera stream's trace where only the packets on the image's centre lines mix octants.
 struct OctantBins {
-    RayStream rays;
+    RayStream rays;                    ///< the mixed packets' rays, grouped by octant
     std::vector<std::uint32_t> source; ///< per binned ray, its index in the stream; ~0u: padding
+    std::vector<std::uint8_t> mixed;   ///< per packet of the stream: 1 where its rays are binned
 
-    /// False (and nothing binned) when the stream's rays all share one octant.
+    /// False (and nothing binned) when every packet of the stream is coherent.
     bool bin(const RayStream& in);
 };
 
