@@ -55,8 +55,9 @@ static_assert(std::uint32_t(PrimKind::triangle) == bvh::kTriangleKind,
 template <bool kAny, bool kCount>
 bool traverse1(const Data& d, Ray& ray, Hit& hit, bvh::TraversalStats* stats) {
     TriangleRay<1> tri(ray);
+    const PermutedVertices vertices(d, tri.kx, tri.ky, tri.kz);
     auto leaf = [&](std::uint32_t first, int count, std::uint32_t kind) {
-        return leaf_hit1<kAny>(d, first, count, PrimKind(kind), ray, tri, hit);
+        return leaf_hit1<kAny>(d, first, count, PrimKind(kind), ray, tri, vertices, hit);
     };
     return bvh::traverse_single<kAny, kCount>(d.wide.data(), ray, leaf, stats);
 }

@@ -16,19 +16,38 @@ namespace pips {
 /// Lanes of one ray's leaf test against a leaf's triangles (leaves hold at most 8 by default).
 inline constexpr int kLeafLanes = 8;
 
+/// The triangle coordinate arrays in a ray's axis order (TriangleRay's kx, ky, kz): p[3 v + k]
+/// is coordinate k of vertex v. A ray's permutation is a choice of arrays, made once per ray (or
+/// per coherent packet) rather than a select of components in every test.
+struct PermutedVertices {
+    const float* p[9];
+
+    template <class Prims>
+    PermutedVertices(const Prims& d, int kx, int ky, int kz) {
+        const float* const v[9] = {d.x0.data(), d.y0.data(), d.z0.data(), d.x1.data(), d.y1.data(),
+                                   d.z1.data(), d.x2.data(), d.y2.data(), d.z2.data()};
+        const int axes[3] = {kx, ky, kz};
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 3; ++k) p[3 * j + k] = v[3 * j + axes[k]];
+    }
+};
+
 /// One ray against the triangles [i, i + n) of a leaf, up to kLeafLanes of them in one test (the
 /// coordinate arrays are padded so that the loads stay inside them); tri.tmax bounds the hits.
-template <class Prims>
+/// `vertices` are in tri's axis order.
 [[gnu::always_inline]] inline TriangleHit<kLeafLanes>
-triangle_block(const Prims& d, std::size_t i, int n, const TriangleRay<1>& tri) {
-    using V = Vec3v<kLeafLanes>;
-    const V a{load_unaligned<kLeafLanes>(&d.x0[i]), load_unaligned<kLeafLanes>(&d.y0[i]),
-              load_unaligned<kLeafLanes>(&d.z0[i])};
-    const V b{load_unaligned<kLeafLanes>(&d.x1[i]), load_unaligned<kLeafLanes>(&d.y1[i]),
-              load_unaligned<kLeafLanes>(&d.z1[i])};
-    const V c{load_unaligned<kLeafLanes>(&d.x2[i]), load_unaligned<kLeafLanes>(&d.y2[i]),
-              load_unaligned<kLeafLanes>(&d.z2[i])};
-    return intersect_triangles<kLeafLanes>(tri, first_lanes<kLeafLanes>(n), a, b, c);
+triangle_block(const PermutedVertices& vertices, std::size_t i, int n, const TriangleRay<1>& tri) {
+    using F = vfloat<kLeafLanes>;
+    const float* const* p = vertices.p;
+    const F ox(tri.org[tri.kx]), oy(tri.org[tri.ky]), oz(tri.org[tri.kz]);
+    auto vertex = [&](int v) {
+        return Vec3v<kLeafLanes>{load_unaligned<kLeafLanes>(p[3 * v] + i) - ox,
+                                 load_unaligned<kLeafLanes>(p[3 * v + 1] + i) - oy,
+                                 load_unaligned<kLeafLanes>(p[3 * v + 2] + i) - oz};
+    };
+    return watertight_hit<kLeafLanes>(vertex(0), vertex(1), vertex(2), F(tri.sx), F(tri.sy),
+                                      F(tri.sz), F(tri.tmin), F(tri.tmax),
+                                      first_lanes<kLeafLanes>(n));
 }
 
 /// The closest of a block's hits (some lane hit): its lane, the first of equal distances.
@@ -42,13 +61,13 @@ inline int nearest_lane(const TriangleHit<kLeafLanes>& h, float& t) {
 /// kind refer to the kind arrays (leaf order) until finish_hit maps them to input ids.
 template <bool kAny, class Prims>
 bool leaf_hit1(const Prims& d, std::uint32_t first, int count, PrimKind kind, Ray& ray,
-               TriangleRay<1>& tri, Hit& hit) {
+               TriangleRay<1>& tri, const PermutedVertices& vertices, Hit& hit) {
     bool found = false;
     if (kind == PrimKind::triangle) {
         for (int j = 0; j < count; j += kLeafLanes) {
             const std::size_t i = first + std::size_t(j);
             tri.tmax = ray.tmax;
-            const TriangleHit<kLeafLanes> h = triangle_block(d, i, count - j, tri);
+            const TriangleHit<kLeafLanes> h = triangle_block(vertices, i, count - j, tri);
             if (none(h.hit)) continue;
             if constexpr (kAny) return true;
             float t;
@@ -131,11 +150,12 @@ template <int K, bool kAny, bool kThrough, class Prims>
         const int l = std::countr_zero(bits);
         TriangleRay<1> one = TriangleRay<1>::lane_of(tri, l);
         one.tmax = lane(tmax, l);
+        const PermutedVertices vertices(d, one.kx, one.ky, one.kz);
         int best = -1;
         float u = 0, v = 0;
         for (int j = 0; j < prims; j += kLeafLanes) {
             const std::size_t i = first + std::size_t(j);
-            const TriangleHit<kLeafLanes> h = triangle_block(d, i, prims - j, one);
+            const TriangleHit<kLeafLanes> h = triangle_block(vertices, i, prims - j, one);
             if (none(h.hit)) continue;
             if constexpr (kAny) {
                 best = int(i) + std::countr_zero(movemask(h.hit)); // the first, as the packet's
@@ -188,15 +208,11 @@ bool leaf_packet(const Prims& d, std::uint32_t first, int prims, PrimKind kind, 
     using F = vfloat<K>;
     // With one permutation for all lanes (coherent packets), the coordinate arrays are picked
     // once for the leaf, in local pointers the compiler keeps in registers.
-    const float* p[9] = {};
-    if (kind == PrimKind::triangle && tri.uniform_kz >= 0) {
-        const float* const v0[3] = {d.x0.data(), d.y0.data(), d.z0.data()};
-        const float* const v1[3] = {d.x1.data(), d.y1.data(), d.z1.data()};
-        const float* const v2[3] = {d.x2.data(), d.y2.data(), d.z2.data()};
-        const int axes[3] = {tri.uniform_kx, tri.uniform_ky, tri.uniform_kz};
-        for (int k = 0; k < 3; ++k)
-            p[k] = v0[axes[k]], p[3 + k] = v1[axes[k]], p[6 + k] = v2[axes[k]];
-    }
+    const bool uniform = kind == PrimKind::triangle && tri.uniform_kz >= 0;
+    const PermutedVertices vertices =
+        uniform ? PermutedVertices(d, tri.uniform_kx, tri.uniform_ky, tri.uniform_kz)
+                : PermutedVertices(d, 0, 1, 2);
+    const float* const* p = vertices.p;
     for (int j = 0; j < prims; ++j) {
         const std::size_t i = first + std::size_t(j);
         vbool<K> got;
@@ -204,10 +220,10 @@ bool leaf_packet(const Prims& d, std::uint32_t first, int prims, PrimKind kind, 
         if (kind == PrimKind::triangle) {
             tri.tmax = tmax;
             const TriangleHit<K> h =
-                p[0] ? intersect_triangle_permuted<K>(tri, live, {p[0][i], p[1][i], p[2][i]},
-                                                      {p[3][i], p[4][i], p[5][i]},
-                                                      {p[6][i], p[7][i], p[8][i]})
-                     : intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
+                uniform ? intersect_triangle_permuted<K>(tri, live, {p[0][i], p[1][i], p[2][i]},
+                                                         {p[3][i], p[4][i], p[5][i]},
+                                                         {p[6][i], p[7][i], p[8][i]})
+                        : intersect_triangle<K>(tri, live, d.v0(i), d.v1(i), d.v2(i));
             got = h.hit;
             if (none(got)) continue; // most tests: nothing to write
             t = h.t;
