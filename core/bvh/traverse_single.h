@@ -42,6 +42,16 @@ template <bool kAny, bool kCount, class LeafFn>
             if (const std::uint32_t bits = wray.hit_children(n, ray.tmax, near)) {
                 alignas(32) float dist[kWide];
                 store(dist, near);
+                // Closest hits ask for the hit inner children's lines now, so that the misses
+                // of the nodes they will visit overlap (incoherent rays on the card piles:
+                // 1.07-1.10x; leaves' triangles prefetched too: no gain). Any hits often stop
+                // before they get there: 0.90-0.95x with the prefetch, so they go without.
+                if constexpr (!kAny) {
+                    for (std::uint32_t b = bits; b; b &= b - 1) {
+                        const int c = std::countr_zero(b);
+                        if (n.meta[c] == 0) prefetch_node(nodes + n.child[c]);
+                    }
+                }
                 take_nearest(bits, cur, stack, sp, [&](int c) {
                     return ChildEntry{n.child[c], n.meta[c], dist[c]};
                 });

@@ -23,6 +23,13 @@ struct alignas(64) WideNode {
 };
 static_assert(sizeof(WideNode) == 256, "four cache lines");
 
+/// Asks for the four cache lines of a node ahead of its test (incoherent rays wait on memory).
+[[gnu::always_inline]] inline void prefetch_node(const WideNode* n) {
+    const char* p = reinterpret_cast<const char*>(n);
+    __builtin_prefetch(p), __builtin_prefetch(p + 64), __builtin_prefetch(p + 128),
+        __builtin_prefetch(p + 192);
+}
+
 /// Collapses the binary tree top-down: each wide node takes its binary node's children and keeps
 /// opening the inner child of largest surface area until it has eight (Wald, Benthin and
 /// Boulos, "Getting Rid of Packets", IRT 2008, build their multi-branching BVHs this way).
