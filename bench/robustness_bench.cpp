@@ -11,13 +11,14 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/moller_trumbore.h"
+#include "core/geometry/leaf_intersect.h"
 #include "core/math/offset.h"
 #include "core/math/vec3.h"
 
 namespace pips::bench {
 namespace {
 
-constexpr int L = 8; // triangles per test, as in a BVH leaf
+constexpr int L = kLeafLanes; // triangles per test, as in a BVH leaf
 
 /// A closed, finely tessellated unit sphere (fans of long thin triangles at the poles) in SoA
 /// blocks of L, padded with copies of the last triangle masked off by `count`.
@@ -75,13 +76,27 @@ std::vector<Ray> edge_rays(const Mesh& m, std::size_t n) {
 
 enum class Test { watertight, moller_trumbore };
 
+/// The single-ray kernel's test of one ray against L triangles (triangle_block in
+/// core/geometry/leaf_intersect.h, which picks the permuted arrays once per ray), on vertices
+/// already loaded: the permutation is a choice among the loaded components.
+TriangleHit<L> watertight_block(const TriangleRay<1>& r, const vbool<L>& active, const Vec3v<L>& v0,
+                                const Vec3v<L>& v1, const Vec3v<L>& v2) {
+    using F = vfloat<L>;
+    auto permuted = [&](const Vec3v<L>& v) {
+        return Vec3v<L>{v[r.kx] - F(r.org[r.kx]), v[r.ky] - F(r.org[r.ky]),
+                        v[r.kz] - F(r.org[r.kz])};
+    };
+    return watertight_hit<L>(permuted(v0), permuted(v1), permuted(v2), F(r.sx), F(r.sy), F(r.sz),
+                             F(r.tmin), F(r.tmax), active);
+}
+
 template <Test T>
 TriangleHit<L> test_block(const Mesh& m, const Ray& ray, const TriangleRay<1>& tri, std::size_t i) {
     const vbool<L> active = first_lanes<L>(int(m.count - i));
     const auto a = m.v(m.x0, m.y0, m.z0, i), b = m.v(m.x1, m.y1, m.z1, i),
                c = m.v(m.x2, m.y2, m.z2, i);
     if constexpr (T == Test::watertight)
-        return intersect_triangles<L>(tri, active, a, b, c);
+        return watertight_block(tri, active, a, b, c);
     else
         return moller_trumbore<L>(ray, active, a, b, c);
 }

@@ -251,19 +251,4 @@ intersect_triangle_permuted(const TriangleRay<K>& r, const vbool<K>& active, con
         {F(c.x) - o.x, F(c.y) - o.y, F(c.z) - o.z}, r.sx, r.sy, r.sz, r.tmin, r.tmax, active);
 }
 
-/// One ray against K triangles given as SoA coordinates (x[i], y[i], z[i] for each vertex):
-/// the ray's permutation is a choice of arrays, not a per-lane select.
-template <int K>
-inline TriangleHit<K> intersect_triangles(const TriangleRay<1>& r, const vbool<K>& active,
-                                          const Vec3v<K>& v0, const Vec3v<K>& v1,
-                                          const Vec3v<K>& v2) {
-    auto permuted = [&](const Vec3v<K>& v) {
-        return Vec3v<K>{v[r.kx] - vfloat<K>(r.org[r.kx]), v[r.ky] - vfloat<K>(r.org[r.ky]),
-                        v[r.kz] - vfloat<K>(r.org[r.kz])};
-    };
-    return watertight_hit<K>(permuted(v0), permuted(v1), permuted(v2), vfloat<K>(r.sx),
-                             vfloat<K>(r.sy), vfloat<K>(r.sz), vfloat<K>(r.tmin), vfloat<K>(r.tmax),
-                             active);
-}
-
 } // namespace pips
