@@ -7,21 +7,14 @@ namespace pips {
 
 namespace {
 
-/// Per lane of the packet at i, the octant of its direction (bit k set where component k is
-/// negative, -0 included, as safe_rcp keeps the sign), as three lane masks.
+/// The octants of the packet at i's live lanes (negative_lanes), and whether they differ.
 struct OctantBits {
-    std::uint32_t neg[3];
+    std::array<std::uint32_t, 3> neg;
 
-    OctantBits(const RayStream& in, std::size_t i, std::uint32_t live) {
-        const float* d[3] = {&in.dx[i], &in.dy[i], &in.dz[i]};
-        for (int k = 0; k < 3; ++k)
-            neg[k] = movemask(copysign(vfloat<W>(1.0f), load<W>(d[k])) < vfloat<W>(0.0f)) & live;
-    }
-    bool mixed(std::uint32_t live) const {
-        for (const std::uint32_t n : neg)
-            if (n != 0 && n != live) return true;
-        return false;
-    }
+    OctantBits(const RayStream& in, std::size_t i, std::uint32_t live)
+        : neg(negative_lanes<W>({load<W>(&in.dx[i]), load<W>(&in.dy[i]), load<W>(&in.dz[i])},
+                                live)) {}
+    bool mixed(std::uint32_t live) const { return !one_octant(neg, live); }
     int octant(int l) const {
         return int(neg[0] >> l & 1u) | int(neg[1] >> l & 1u) << 1 | int(neg[2] >> l & 1u) << 2;
     }

@@ -2,6 +2,7 @@
 // Rays grouped by the octant of their direction: whether a packet's rays share one (the packet
 // kernels need it), and a stream regrouped so that its packets do.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,20 +11,30 @@
 
 namespace pips {
 
+/// Per axis, the lanes of `live` whose direction component is negative: the sign bit, as safe_rcp
+/// keeps it, so -0 counts as negative. A lane's octant is its three bits.
+template <int K>
+std::array<std::uint32_t, 3> negative_lanes(const Vec3v<K>& dir, std::uint32_t live) {
+    std::array<std::uint32_t, 3> neg;
+    for (int k = 0; k < 3; ++k)
+        neg[std::size_t(k)] = movemask(copysign(vfloat<K>(1.0f), dir[k]) < vfloat<K>(0.0f)) & live;
+    return neg;
+}
+
+/// Whether the lanes of `live` share one octant, given their negative_lanes.
+inline bool one_octant(const std::array<std::uint32_t, 3>& neg, std::uint32_t live) {
+    for (const std::uint32_t n : neg)
+        if (n != 0 && n != live) return false;
+    return true;
+}
+
 /// Whether the active rays share one octant of directions. Packets that do not (incoherent rays,
 /// random bounces) lose to single rays in the packet kernel, which visits the union of the
 /// lanes' paths: the kernels trace those one ray at a time (measured: docs/bvh.md).
 template <int K>
 bool coherent(const RayK<K>& rays, const vbool<K>& active) {
     const std::uint32_t live = movemask(active);
-    const int lead = std::countr_zero(live);
-    for (int k = 0; k < 3; ++k) {
-        // The sign bit, as safe_rcp keeps it: -0 counts as negative.
-        const std::uint32_t neg =
-            movemask(copysign(vfloat<K>(1.0f), rays.dir[k]) < vfloat<K>(0.0f)) & live;
-        if (neg != ((neg >> lead) & 1u ? live : 0u)) return false;
-    }
-    return true;
+    return one_octant(negative_lanes<K>(rays.dir, live), live);
 }
 
 /// The rays of a stream's packets (W rays each) that mix octants, regrouped by the octant of
