@@ -102,6 +102,7 @@ void write_stats_json(const std::string& path, const std::string& scene, const R
     j += "  \"height\": " + std::to_string(o.height) + ",\n";
     j += "  \"threads\": " + std::to_string(threads) + ",\n";
     j += "  \"seconds\": " + json_number(r.seconds) + ",\n";
+    j += "  \"shading_seconds\": " + json_number(r.shading_seconds) + ",\n";
     j += "  \"rays\": {\"camera\": " + std::to_string(r.camera_rays) +
          ", \"shadow\": " + std::to_string(r.shadow_rays) +
          ", \"reflection\": " + std::to_string(r.reflection_rays) +

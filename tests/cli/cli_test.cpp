@@ -187,6 +187,17 @@ TEST_CASE("render's adaptive sampler from the command line", "[cli][render]") {
                             "\"refraction\"", "\"total\"", "\"samples_per_pixel\"", "\"mean\"",
                             "\"max\"", "\"threads\": 2", "\"width\": 40", "\"height\": 30"})
         CHECK(json.str().find(key) != std::string::npos);
+    // Shading time, summed over the threads: above 0 and below the wall time times 2 threads.
+    const auto number = [&](const std::string& key) {
+        std::string quoted = "\"";
+        quoted += key;
+        quoted += "\": ";
+        const std::size_t at = json.str().find(quoted);
+        REQUIRE(at != std::string::npos);
+        return std::stod(json.str().substr(at + key.size() + 4));
+    };
+    CHECK(number("shading_seconds") > 0.0);
+    CHECK(number("shading_seconds") <= 2.0 * number("seconds"));
     // A different seed moves the samples: the image changes.
     const Result other =
         run_pips("render test -W 40 -H 30 -q -o three.exr --seed 5 --reference one.exr");
