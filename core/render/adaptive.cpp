@@ -15,6 +15,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "core/error.h"
+#include "core/io/large_array.h"
 #include "core/io/memory.h"
 #include "core/render/sample_hash.h"
 
@@ -94,13 +95,12 @@ void store(Cell& c, const Shaded& s) {
 }
 
 /// Where a sample below pixel size goes: its cell (or nowhere: the last depth keeps no cells)
-/// and how it changes its pixel's area-weighted sum (weight times the difference from the
-/// colour of the region it replaces).
+/// and how it changes its pixel's area-weighted sum (the depth's share of a pixel times the
+/// difference from the colour of the region it replaces).
 struct Target {
     Cell* cell;
-    std::size_t pixel;
-    double weight; ///< the sample's share of its pixel's area
-    Vec3 replaced; ///< the colour the sample's region had before the split
+    std::uint32_t pixel; ///< below 2^32 (check_adaptive_settings)
+    Vec3 replaced;       ///< the colour the sample's region had before the split
 };
 
 /// A batch of samples down to pixel size: positions, and the cell each colour goes to (the
@@ -147,25 +147,25 @@ void finish_batch(std::unique_ptr<Batch> batch, const ShadeSamples& shade,
 /// and colours in the order the pixels' sums add them, and `order`, the same samples sorted by
 /// their cells' Morton keys, which the shading batches follow.
 struct Slab {
-    std::vector<float> x, y;
-    std::vector<Target> target;
-    std::vector<std::uint64_t> key;
-    std::vector<std::uint32_t> order;
-    std::vector<Shaded> colour;
+    LargeArray<float> x, y;
+    LargeArray<Target> target;
+    LargeArray<std::uint64_t> key;
+    LargeArray<std::uint32_t> order;
+    LargeArray<Shaded> colour;
 
-    void resize(std::size_t n) {
-        x.resize(n), y.resize(n), target.resize(n), key.resize(n), order.resize(n);
-        colour.resize(n);
-    }
+    /// Room for n samples, uninitialized (every slab of a level reuses it).
+    explicit Slab(std::size_t n) : x(n), y(n), target(n), key(n), order(n), colour(n) {}
     /// Stores samples [first, last)'s colours in their cells and adds them to their pixel's sum
     /// (Batch::apply).
-    void apply(std::size_t first, std::size_t last, double* sums, std::uint32_t* counts) const {
+    /// weight: a sample's share of its pixel's area.
+    void apply(std::size_t first, std::size_t last, double weight, double* sums,
+               std::uint32_t* counts) const {
         for (std::size_t i = first; i < last; ++i) {
             const Target& t = target[i];
             if (t.cell) store(*t.cell, colour[i]);
             for (int k = 0; k < 3; ++k)
-                sums[3 * t.pixel + std::size_t(k)] +=
-                    t.weight * (double(colour[i].colour[k]) - double(t.replaced[k]));
+                sums[3 * std::size_t(t.pixel) + std::size_t(k)] +=
+                    weight * (double(colour[i].colour[k]) - double(t.replaced[k]));
             ++counts[t.pixel];
         }
     }
@@ -281,6 +281,10 @@ void check_adaptive_settings(const AdaptiveSettings& s) {
     if (s.width < 1 || s.height < 1)
         throw Error("image size must be at least 1x1, got " + std::to_string(s.width) + "x" +
                     std::to_string(s.height));
+    // Pixel indices are 32-bit (the active lists, offsets and sample targets).
+    if (std::uint64_t(s.width) * std::uint64_t(s.height) > 0xffffffffull)
+        throw Error("an image of " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                    " exceeds 2^32 pixels");
     if (log4_of(s.spp_min) < 0)
         throw Error("minimum samples per pixel must be 1, 4, 16, 64, 256 or 1024, got " +
                     std::to_string(s.spp_min));
@@ -341,7 +345,9 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     };
 
     // ---- down to pixels: every region splits ----
-    std::vector<Cell> grid(1);
+    // Each level's grid is written whole (a cell repeats its parent or gets its own sample),
+    // so it is allocated uninitialized.
+    LargeArray<Cell> grid(1);
     int gw = 1;
     {
         const float u = hash_uniform(s.seed, 0, 0, 0), v = hash_uniform(s.seed, 0, 0, 1);
@@ -352,7 +358,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
         finish_batch(std::move(b), shade, nullptr, float(1 << P), [](std::size_t) {});
         report(0, 1);
     }
-    auto coarse_preview = [&](int level, const std::vector<Cell>& g, int w, int cell) {
+    auto coarse_preview = [&](int level, const LargeArray<Cell>& g, int w, int cell) {
         if (!on_level) return;
         Image img(W, H);
         for (int y = 0; y < H; ++y)
@@ -368,7 +374,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     for (int level = 1; level <= P; ++level) {
         const int cell = 1 << (P - level); // pixels per side of a cell at this level
         const int nw = (W + cell - 1) / cell, nh = (H + cell - 1) / cell;
-        std::vector<Cell> next(std::size_t(nw) * std::size_t(nh));
+        LargeArray<Cell> next(std::size_t(nw) * std::size_t(nh));
         for_cells(
             nw, nh, s.tile,
             [&](int cx, int cy, Batch& batch) {
@@ -405,18 +411,21 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
     for (Cell& c : grid) c.region = true, c.split = false;
     // arena[0] is the pixel grid; deeper arenas are written whole by the split pass before
     // anything reads them, so they are allocated uninitialized.
-    std::unique_ptr<Cell[]> deeper[kMaxDepth + 1];
+    LargeArray<Cell> deeper[kMaxDepth + 1];
     Cell* arena[kMaxDepth + 1] = {grid.data()};
     std::vector<std::uint8_t> depth(pixels, 0);
     std::vector<std::uint32_t> offset(pixels);
     for (std::size_t p = 0; p < pixels; ++p) offset[p] = std::uint32_t(p);
-    std::vector<double> sum(pixels * 3);
+    LargeArray<double> sum(pixels * 3);
     for (std::size_t p = 0; p < pixels; ++p)
         for (int k = 0; k < 3; ++k) sum[3 * p + std::size_t(k)] = grid[p].colour[k];
     result.samples_in_pixel.assign(pixels, 1);
 
     // Depth-d cell (gx, gy) of the whole image: the finest region covering it.
+    // (Asked at depth 0 only while deciding depth 0, when every pixel is still one region in
+    // place: its own cell of the pixel grid.)
     auto cell_at = [&](int d, int gx, int gy) -> const Cell& {
+        if (d == 0) return arena[0][std::size_t(gy) * std::size_t(W) + std::size_t(gx)];
         const std::size_t p = std::size_t(gy >> d) * std::size_t(W) + std::size_t(gx >> d);
         const int dp = depth[p];
         const int shift = d - dp, side = 1 << dp;
@@ -444,7 +453,10 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                         std::uint32_t(std::size_t(y) * std::size_t(W) + std::size_t(x)));
     constexpr std::size_t kChunk = 256; // pixels per parallel task
     double last_splits = 0.0;           // regions the last depth split (for the estimate)
-    for (int d = 0; d < dmax; ++d) {    // every level, so the preview sees each
+    // The slab buffers, reused by every slab of every depth (grown when a depth needs more):
+    // memory touched once costs its page faults once.
+    Slab slab(0);
+    for (int d = 0; d < dmax; ++d) { // every level, so the preview sees each
         const int side = 1 << d;
         const bool forced = d < dmin;
         const int level = P + d + 1;
@@ -501,8 +513,8 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             require_memory("refining " + std::to_string(next.size()) + " pixels to " +
                                std::to_string(child_cells) + " samples each",
                            next.size() * child_cells * sizeof(Cell));
-            deeper[d + 1] = std::make_unique_for_overwrite<Cell[]>(next.size() * child_cells);
-            arena[d + 1] = deeper[d + 1].get();
+            deeper[d + 1] = LargeArray<Cell>(next.size() * child_cells);
+            arena[d + 1] = deeper[d + 1].data();
         }
         const int cside = 2 * side;
         const float csize = 1.0f / float(cside);           // pixels per side of a child cell
@@ -538,7 +550,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                         const float y =
                             jitter(float(py) + float(cy) * csize, csize,
                                    hash_uniform(s.seed, std::uint64_t(level), cell_key, 1));
-                        sink(x, y, Target{c, p, weight, parent.colour}, morton(gx, gy));
+                        sink(x, y, Target{c, std::uint32_t(p), parent.colour}, morton(gx, gy));
                     }
                 }
         };
@@ -572,9 +584,8 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                      regions > 0.0 ? splits / regions : 0.0);
             last_splits = splits;
         }
-        const auto shade_slab = [&](std::size_t begin, std::size_t end, std::size_t total) {
-            Slab slab;
-            slab.resize(total);
+        const auto shade_slab = [&](Slab& slab, std::size_t begin, std::size_t end,
+                                    std::size_t total) {
             std::vector<std::size_t> first(end - begin + 1, 0);
             for (std::size_t i = begin; i < end; ++i)
                 first[i - begin + 1] = first[i - begin] + count[i];
@@ -592,7 +603,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                 });
             // Keys are distinct (one new sample per cell), so the order is the same every run.
             tbb::parallel_sort(
-                slab.order.begin(), slab.order.end(),
+                slab.order.begin(), slab.order.begin() + total,
                 [&](std::uint32_t a, std::uint32_t b) { return slab.key[a] < slab.key[b]; });
             const std::size_t batch = remote ? kRemoteBatch : kShadeBatch;
             const std::size_t batches = (total + batch - 1) / batch;
@@ -609,16 +620,30 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
             tbb::parallel_for(tbb::blocked_range<std::size_t>(begin, end, kChunk),
                               [&](const auto& r) {
                                   for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                      slab.apply(first[i - begin], first[i - begin + 1], sum.data(),
-                                                 result.samples_in_pixel.data());
+                                      slab.apply(first[i - begin], first[i - begin + 1], weight,
+                                                 sum.data(), result.samples_in_pixel.data());
                               });
         };
-        for (std::size_t slab_begin = 0; slab_begin < next.size();) {
-            std::size_t slab_end = slab_begin, total = 0;
+        // The level's slabs: runs of whole split pixels of at most kSlab samples (or one
+        // pixel), all in one allocation.
+        std::vector<std::size_t> slab_ends;
+        std::size_t largest = 0;
+        for (std::size_t slab_end = 0; slab_end < next.size();) {
+            std::size_t total = 0;
             while (slab_end < next.size() && (total == 0 || total + count[slab_end] <= kSlab))
                 total += count[slab_end++];
-            shade_slab(slab_begin, slab_end, total);
-            slab_begin = slab_end;
+            slab_ends.push_back(slab_end);
+            largest = std::max(largest, total);
+        }
+        if (slab.x.size() < largest) {
+            slab = Slab(0); // the old buffers go first
+            slab = Slab(largest);
+        }
+        for (std::size_t k = 0, slab_begin = 0; k < slab_ends.size(); ++k) {
+            std::size_t total = 0;
+            for (std::size_t i = slab_begin; i < slab_ends[k]; ++i) total += count[i];
+            shade_slab(slab, slab_begin, slab_ends[k], total);
+            slab_begin = slab_ends[k];
         }
         if (keep)
             for (std::size_t i = 0; i < next.size(); ++i)

@@ -225,6 +225,9 @@ TEST_CASE("bad sampler settings are one clear error", "[render][adaptive][errors
     CHECK_THROWS_WITH(render_adaptive(settings(10, 10, 1, 4096), flat),
                       Catch::Contains("maximum samples"));
     CHECK_THROWS_WITH(render_adaptive(settings(10, 10, 16, 4), flat), Catch::Contains("exceeds"));
+    // Pixel indices are 32-bit: refused before anything is allocated.
+    CHECK_THROWS_WITH(render_adaptive(settings(65536, 65537, 1, 1), flat),
+                      Catch::Contains("exceeds 2^32 pixels"));
     AdaptiveSettings s = settings(10, 10, 1, 64);
     s.contrast = {0.4f, 0.0f, 0.6f};
     CHECK_THROWS_WITH(render_adaptive(s, flat), Catch::Contains("(0, 1]"));
