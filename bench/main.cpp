@@ -61,6 +61,14 @@ int main(int argc, char** argv) {
                 pips::bench::bvh_config().spatial_splits = a.ends_with("on");
                 continue;
             }
+            if (a.rfind("--traversal-cost=", 0) == 0) {
+                pips::bench::bvh_config().traversal_cost = std::stof(std::string(a.substr(17)));
+                continue;
+            }
+            if (a.rfind("--max-leaf-size=", 0) == 0) {
+                pips::bench::bvh_config().max_leaf_size = std::stoi(std::string(a.substr(16)));
+                continue;
+            }
             if (a.rfind("--spatial-splits", 0) == 0) {
                 std::fprintf(stderr, "pips_bench: %s: use --spatial-splits=on or =off\n", argv[i]);
                 return 2;
