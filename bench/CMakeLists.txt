@@ -1,7 +1,9 @@
 file(GLOB PIPS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pips_bench ${PIPS_BENCH_SOURCES})
 # bench/main.cpp is the main: Google Benchmark's, plus --mesh and --write-obj.
-target_link_libraries(pips_bench PRIVATE pips_scene benchmark::benchmark)
+# The command line's allocation functions (core/io/allocation_functions.cpp), so that pips is
+# measured as it runs there.
+target_link_libraries(pips_bench PRIVATE pips_scene benchmark::benchmark pips_allocation)
 if(embree_FOUND)
   target_link_libraries(pips_bench PRIVATE embree)
   target_compile_definitions(pips_bench PRIVATE PIPS_HAVE_EMBREE=1)

@@ -21,6 +21,7 @@ set(PIPS_PUBLIC_HEADERS
   core/bvh/build_report.h core/bvh/config.h core/bvh/stats.h
   core/geometry/csg.h core/geometry/geometry.h core/geometry/hit.h core/geometry/mesh_input.h
   core/geometry/ray_stream.h core/geometry/shape_span.h core/geometry/shapes.h
+  core/io/large_pages.h
   # <pips/scene.h>: scene files in, images out (provided, not yet stable).
   core/image/image.h core/image/image_io.h
   core/render/adaptive.h core/render/camera.h core/render/render.h core/render/wavefront.h

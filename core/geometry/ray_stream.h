@@ -6,15 +6,16 @@
 #include <cstddef>
 #include <vector>
 
-#include <xsimd/memory/xsimd_aligned_allocator.hpp>
-
 #include "core/geometry/hit.h"
+#include "core/io/large_pages.h"
 #include "core/math/ray.h"
 
 namespace pips {
 
+/// 64-byte aligned (a packet load of 16 floats), and on huge pages when large
+/// (core/io/large_pages.h).
 template <class T>
-using AlignedVector = std::vector<T, xsimd::aligned_allocator<T, 64>>;
+using AlignedVector = std::vector<T, LargePageAllocator<T, 64>>;
 
 struct RayStream {
     AlignedVector<float> ox, oy, oz, dx, dy, dz, tmin, tmax;

@@ -8,15 +8,40 @@
 // offers its large allocations huge pages the same way.
 
 #include <cstddef>
+#include <cstdlib>
+#include <new>
 
 namespace pips {
 
 /// Allocations at least this large are aligned to it and marked MADV_HUGEPAGE.
 inline constexpr std::size_t kHugePage = std::size_t(2) << 20;
 
-/// `bytes` of uninitialized memory, to be released with std::free; nullptr when there is not
-/// enough. Without transparent huge pages (or with them off) the memory works as well, page by
-/// page: the advice is only advice.
-void* allocate_large(std::size_t bytes) noexcept;
+/// `bytes` of uninitialized memory aligned to `alignment` (a power of two), to be
+/// released with std::free; nullptr when there is not enough. Without transparent huge pages (or
+/// with them off) the memory works as well, page by page: the advice is only advice.
+void* allocate_large(std::size_t bytes, std::size_t alignment = alignof(std::max_align_t)) noexcept;
+
+/// A standard allocator on allocate_large, aligned to Align: std::vector<T,
+/// LargePageAllocator<T>> is a vector whose large buffers are on huge pages.
+template <class T, std::size_t Align = alignof(std::max_align_t)>
+struct LargePageAllocator {
+    using value_type = T;
+    template <class U>
+    struct rebind {
+        using other = LargePageAllocator<U, Align>;
+    };
+    LargePageAllocator() = default;
+    template <class U>
+    LargePageAllocator(const LargePageAllocator<U, Align>&) noexcept {}
+
+    T* allocate(std::size_t n) {
+        if (n > ~std::size_t(0) / sizeof(T)) throw std::bad_array_new_length();
+        void* p = allocate_large(n * sizeof(T), Align);
+        if (!p) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    friend bool operator==(const LargePageAllocator&, const LargePageAllocator&) { return true; }
+};
 
 } // namespace pips
