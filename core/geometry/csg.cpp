@@ -149,6 +149,10 @@ std::int32_t Tree::add_leaf(Leaf leaf) {
     n.a = std::int32_t(leaves_.size()) - 1;
     n.bounds = leaves_.back().bounds;
     nodes_.push_back(n);
+    const LeafKind kind = leaves_.back().kind;
+    const bool analytic = kind != LeafKind::mesh && kind != LeafKind::surface;
+    groups_.push_back({std::uint32_t(group_nodes_.size()), analytic ? 1 : 0});
+    if (analytic) group_nodes_.push_back(std::int32_t(nodes_.size()) - 1);
     return std::int32_t(nodes_.size()) - 1;
 }
 
@@ -225,6 +229,18 @@ std::int32_t Tree::add_op(Op op, std::int32_t a, std::int32_t b) {
         break;
     }
     nodes_.push_back(n);
+    // A union of two groupable operands is a group: a's leaves, then b's.
+    const Group ga = groups_[std::size_t(a)], gb = groups_[std::size_t(b)];
+    Group g;
+    if (op == Op::unite && ga.size > 0 && gb.size > 0 && ga.size + gb.size <= kMaxGroup) {
+        g = {std::uint32_t(group_nodes_.size()), ga.size + gb.size};
+        group_nodes_.reserve(group_nodes_.size() + std::size_t(g.size));
+        for (std::int32_t i = 0; i < ga.size; ++i)
+            group_nodes_.push_back(group_nodes_[ga.first + i]);
+        for (std::int32_t i = 0; i < gb.size; ++i)
+            group_nodes_.push_back(group_nodes_[gb.first + i]);
+    }
+    groups_.push_back(g);
     return std::int32_t(nodes_.size()) - 1;
 }
 

@@ -114,6 +114,17 @@ public:
     /// multiple of 16 entries, for the leaf_bounds sweep.
     const float* leaf_box(int field) const { return leaf_box_[field].data(); }
 
+    /// A union whose operands are, down to its leaves, unions and analytic leaves (spheres,
+    /// cylinders, boxes; at most kMaxGroup of them) evaluates as one group: its leaves' node
+    /// indices in the order an in-order walk meets them (left operands first), `size` of them.
+    /// Null (size 0) for every other node.
+    static constexpr int kMaxGroup = 64;
+    const std::int32_t* union_group(std::int32_t node, int& size) const {
+        const Group& g = groups_[std::size_t(node)];
+        size = g.size;
+        return g.size > 1 ? group_nodes_.data() + g.first : (size = 0, nullptr);
+    }
+
     void set_culling(Culling c) { culling_ = c; }
     Culling culling() const { return culling_; }
     AABB bounds() const { return nodes_.empty() ? AABB{} : nodes_[std::size_t(root())].bounds; }
@@ -126,6 +137,12 @@ private:
     std::vector<Node> nodes_;
     std::vector<Leaf> leaves_;
     std::vector<float> leaf_box_[6];
+    struct Group {
+        std::uint32_t first = 0;
+        std::int32_t size = 0; ///< 1 for an analytic leaf, which unions may group
+    };
+    std::vector<Group> groups_; ///< per node, into group_nodes_
+    std::vector<std::int32_t> group_nodes_;
     std::int32_t root_ = -1;
     Culling culling_ = Culling::leaf_bounds;
 };

@@ -223,6 +223,80 @@ void leaf_list(const Leaf& leaf, std::int32_t index, const RayK<K>& ray, const v
     }
 }
 
+/// A union group (Tree::union_group) for the lanes `lanes[j]` of its leaf j, as the unions'
+/// sweeps would combine it: each leaf's span (one at most, none of them surface hits) inserted
+/// by entry in leaf order (stable, so ties keep that order), then overlapping or touching spans
+/// merged per lane. A merged span enters where its first entry does (the leftmost of equal
+/// entries: a union's left operand wins ties) and leaves at the latest exit, the leftmost of
+/// equal ones. Lanes whose spans, before merging, would not fit overflow.
+template <int K, int C, class Lanes>
+void group_list(const Tree& tree, const std::int32_t* group, int size, const RayK<K>& ray,
+                Lanes&& lanes, List<K, C>& out) {
+    using F = vfloat<K>;
+    using I = vint<K>;
+    clear(out);
+    F t0[C], t1[C];
+    I c0[C], c1[C], rank[C];
+    for (int c = 0; c < C; ++c) t0[c] = t1[c] = F(0.0f), c0[c] = c1[c] = rank[c] = I(0);
+    I count(0);
+    int used = 0; // slots any lane filled
+    vbool<K> overflow = out.overflow;
+    for (int j = 0; j < size; ++j) {
+        const Node& node = tree.nodes()[std::size_t(group[j])];
+        const vbool<K> on = lanes(group[j]);
+        if (none(on)) continue;
+        const ShapeSpan<K> span = analytic_span_k<K>(tree.leaves()[std::size_t(node.a)], ray);
+        const F s0 = span.t0, s1 = span.t1;
+        vbool<K> m = on & span.hit & (s0 < s1) & meets_segment<K>(s0, s1, ray);
+        if (none(m)) continue;
+        const vbool<K> full = float_mask(count == I(C));
+        overflow = overflow | (m & full);
+        m = m & !full;
+        if (none(m)) continue;
+        const I entry(node.a * 4), exit(node.a * 4 + 2), r(j);
+        // Insertion from the end: a slot moves up while its entry lies beyond the new one.
+        const int top = used < C ? used : C - 1;
+        vbool<K> placed = !m;
+        for (int c = top; c >= 0; --c) {
+            const vbool<K> live = m & float_mask(I(c) <= count) & !placed;
+            const vbool<K> shift = c > 0 ? live & (t0[c - 1] > s0) : live & !live;
+            if (c > 0) {
+                t0[c] = select(shift, t0[c - 1], t0[c]), t1[c] = select(shift, t1[c - 1], t1[c]);
+                c0[c] = select(shift, c0[c - 1], c0[c]), c1[c] = select(shift, c1[c - 1], c1[c]);
+                rank[c] = select(shift, rank[c - 1], rank[c]);
+            }
+            const vbool<K> here = live & !shift;
+            t0[c] = select(here, s0, t0[c]), t1[c] = select(here, s1, t1[c]);
+            c0[c] = select(here, entry, c0[c]), c1[c] = select(here, exit, c1[c]);
+            rank[c] = select(here, r, rank[c]);
+            placed = placed | here;
+        }
+        count = bump<K>(count, m);
+        used = top + 1;
+    }
+    out.overflow = overflow;
+    const vbool<K> no = F(0.0f) > F(0.0f);
+    vbool<K> open = no;
+    F e0(0.0f), e1(0.0f);
+    I ec0(0), ec1(0), er(0);
+    const I zero(0);
+    for (int c = 0; c < used; ++c) {
+        const vbool<K> live = less<K>(I(c), count);
+        const vbool<K> joins = live & open & (t0[c] <= e1);
+        const vbool<K> later = joins & ((t1[c] > e1) | ((t1[c] == e1) & less<K>(rank[c], er)));
+        e1 = select(later, t1[c], e1), ec1 = select(later, c1[c], ec1);
+        er = select(later, rank[c], er);
+        const vbool<K> ends = live & open & !joins;
+        push_span(out, ends, e0, ec0, zero, e1, ec1, zero);
+        const vbool<K> starts = live & !joins;
+        e0 = select(starts, t0[c], e0), ec0 = select(starts, c0[c], ec0);
+        e1 = select(starts, t1[c], e1), ec1 = select(starts, c1[c], ec1);
+        er = select(starts, rank[c], er);
+        open = open | starts;
+    }
+    push_span(out, open, e0, ec0, zero, e1, ec1, zero);
+}
+
 /// Whether no lane of the list has a span, a surface hit or an overflow.
 template <int K, int C>
 inline bool is_empty(const List<K, C>& l) {

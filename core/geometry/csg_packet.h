@@ -229,6 +229,26 @@ void count_leaf(const Walk<K>& w, const vbool<K>& active) {
     ++w.counters->packet_leaf_tests;
 }
 
+/// A union group (Tree::union_group) in one pass over its leaves, under Culling::leaf_bounds:
+/// there each leaf's lanes are the same with or without the unions above it (a union reaches
+/// the lanes of either operand), so the group evaluates every leaf for exactly the lanes that
+/// the unions' sweeps would, and merges their spans as the sweeps do. Returns false for other
+/// nodes (and under node bounds).
+template <int K, int C>
+bool group_of(const Walk<K>& w, std::int32_t node, const vbool<K>& active, List<K, C>& out) {
+    int size;
+    const std::int32_t* group = w.tree.union_group(node, size);
+    if (!group || !w.reach) return false;
+    const auto lanes = [&](std::int32_t leaf_node) {
+        const vbool<K> on = w.reach_of(leaf_node, active);
+        if (any(on)) count_leaf<K>(w, on);
+        return on;
+    };
+    group_list<K, C>(w.tree, group, size, w.ray, lanes, out);
+    if (w.counters) ++w.counters->combines;
+    return true;
+}
+
 /// The spans of node for the lanes active. Nested operator sweeps deeper than kMaxPacketDepth
 /// mark their lanes as overflowing (they are traced again by the scalar evaluator).
 template <int K, int C>
@@ -246,6 +266,7 @@ void evaluate(const Walk<K>& w, std::int32_t node, vbool<K> active, bool tested,
         leaf_list<K, C>(w.tree.leaves()[std::size_t(n.a)], n.a, w.ray, active, out);
         return;
     }
+    if (group_of<K, C>(w, node, active, out)) return;
     if (level >= kMaxPacketDepth) {
         clear(out);
         out.overflow = active;

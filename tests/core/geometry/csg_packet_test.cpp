@@ -367,3 +367,126 @@ TEMPLATE_LIST_TEST_CASE("csg packets on a die: any hit from outside, inside and 
     CHECK(occluded_rays > total / 4);
     CHECK(occluded_rays < total);
 }
+
+namespace {
+
+/// What transmit's fallback computes, from the scalar evaluator: the product of pass over the
+/// boundaries in (tmin, tmax], spans in order, then surface hits.
+template <class Pass>
+Vec3 scalar_transmit(const Tree& tree, const Ray& ray, Pass& pass) {
+    const Spans s = evaluate(tree, tree.root(), ray);
+    Vec3 f{1, 1, 1};
+    const auto cross = [&](const Boundary& b) {
+        if (b.t > ray.tmin && b.t <= ray.tmax) f = f * pass(b.leaf, b.prim);
+    };
+    for (const Span& span : s.spans) cross(span.in), cross(span.out);
+    for (const Boundary& b : s.points) cross(b);
+    return f;
+}
+
+/// Unions of analytic leaves on a grid of quarter units: boxes that share faces or touch end to
+/// end, spheres and cylinders repeated exactly (equal entries and exits), so that the grouped
+/// unions meet every tie. Some unions sit under a difference or an intersection, some include
+/// a mesh (which no group takes).
+Tree coincident_tree(std::mt19937& rng, int leaves) {
+    std::uniform_int_distribution<int> cell(-3, 3), half(1, 3), kind(0, 5), op(0, 5);
+    Tree tree;
+    std::vector<std::int32_t> pool;
+    for (int i = 0; i < leaves; ++i) {
+        const Vec3 c{0.25f * float(cell(rng)), 0.25f * float(cell(rng)), 0.25f * float(cell(rng))};
+        const float s = 0.25f * float(half(rng));
+        const int k = kind(rng);
+        if (k <= 2) {
+            pool.push_back(
+                tree.box({Affine::translate(c), {2 * s, 0.5f * float(half(rng)), 2 * s}}));
+        } else if (k == 3) {
+            pool.push_back(tree.sphere({Affine::translate(c), s}));
+        } else if (k == 4) {
+            pool.push_back(tree.cylinder({Affine::translate(c), s, 2 * s}));
+        } else if (!pool.empty()) {
+            // A copy of an earlier leaf: the same span, leaf by leaf.
+            const Leaf& l = tree.leaves()[std::size_t(tree.nodes()[std::size_t(pool.back())].a)];
+            const Affine place = l.world_to_object.inverse();
+            if (l.kind == LeafKind::sphere)
+                pool.push_back(tree.sphere({place, l.radius}));
+            else if (l.kind == LeafKind::cylinder)
+                pool.push_back(tree.cylinder({place, l.radius, l.height}));
+            else if (l.kind == LeafKind::box)
+                pool.push_back(tree.box({place, l.half_size * 2.0f}));
+            else
+                pool.push_back(tree.mesh(box_mesh(c - Vec3{s, s, s}, c + Vec3{s, s, s})));
+        } else {
+            pool.push_back(tree.mesh(box_mesh(c - Vec3{s, s, s}, c + Vec3{s, s, s})));
+        }
+    }
+    while (pool.size() > 1) {
+        // Mostly unions of neighbours, so that groups form; now and then another operator.
+        const std::size_t i = std::uniform_int_distribution<std::size_t>(0, pool.size() - 2)(rng);
+        const std::int32_t a = pool[i], b = pool[i + 1];
+        const int o = op(rng);
+        pool[i] = o < 4 ? tree.unite(a, b) : o == 4 ? tree.subtract(a, b) : tree.intersect(a, b);
+        pool.erase(pool.begin() + std::ptrdiff_t(i + 1));
+    }
+    return tree;
+}
+
+} // namespace
+
+TEMPLATE_LIST_TEST_CASE("csg packets: grouped unions on coincident, touching and repeated leaves",
+                        "[geometry][csg]", PacketWidths) {
+    constexpr int K = TestType::value;
+    std::mt19937 rng(23 + K);
+    std::uniform_int_distribution<int> grid(-8, 8), axis(0, 5), pick(0, 3);
+    const auto pass = [](std::int32_t leaf, std::int32_t prim) {
+        // A different factor per leaf and end, so that a boundary credited to the wrong leaf
+        // changes the product.
+        const float f = 1.0f - 0.0078125f * float(leaf % 64) - 0.001953125f * float(prim % 4);
+        return Vec3{f, f * f, leaf % 7 == 3 ? 0.0f : 1.0f - f};
+    };
+    int groups = 0, hits = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        Tree tree = coincident_tree(rng, 2 + trial % 12);
+        for (std::size_t i = 0; i < tree.nodes().size(); ++i) {
+            int size;
+            groups += tree.union_group(std::int32_t(i), size) != nullptr;
+        }
+        for (int k = 0; k < 6; ++k) {
+            Ray rays[16];
+            for (Ray& r : rays) {
+                // Origins on the grid (on faces, edges and centres), directions along the axes
+                // (grazing faces) or diagonals; interval ends on the grid too.
+                const Vec3 org{0.125f * float(grid(rng)), 0.125f * float(grid(rng)),
+                               0.125f * float(grid(rng))};
+                Vec3 d{0, 0, 0};
+                const int a = axis(rng);
+                if (pick(rng) == 0) {
+                    d = {float(grid(rng)), float(grid(rng)), float(grid(rng))};
+                    if (length(d) == 0.0f) d = {1, 1, 1};
+                } else {
+                    d[a % 3] = a < 3 ? 1.0f : -1.0f;
+                }
+                const float tmax = k % 2 ? 0.125f * float(8 + grid(rng)) : kInf;
+                r = {org, d, k % 3 == 0 ? 0.0f : 0.125f * float(pick(rng)), tmax};
+            }
+            const std::uint32_t bits =
+                k == 0 ? (1u << K) - 1 : std::uint32_t(rng()) & ((1u << K) - 1);
+            for (Culling c : {Culling::leaf_bounds, Culling::node_bounds}) {
+                tree.set_culling(c);
+                check_packet<K, kSpanCapacity>(tree, rays, bits);
+                const Vec3v<K> through = transmit<K>(tree, pack<K>(rays), lane_mask<K>(bits), pass);
+                for (int l = 0; l < K; ++l) {
+                    INFO("lane " << l);
+                    const Vec3 got = lane(through, l);
+                    const Vec3 want =
+                        (bits >> l & 1) ? scalar_transmit(tree, rays[l], pass) : Vec3{1, 1, 1};
+                    REQUIRE(got.x == want.x);
+                    REQUIRE(got.y == want.y);
+                    REQUIRE(got.z == want.z);
+                }
+            }
+            for (int l = 0; l < K; ++l) hits += intersect1(tree, rays[l]).hit;
+        }
+    }
+    CHECK(groups > 500);
+    CHECK(hits > 1000);
+}
