@@ -6,7 +6,6 @@
 #include <cstddef>
 #include <cstdlib>
 #include <memory>
-#include <new>
 #include <type_traits>
 #include <utility>
 
@@ -23,11 +22,7 @@ class LargeArray {
 public:
     LargeArray() = default;
     explicit LargeArray(std::size_t n) : size_(n) {
-        if (n == 0) return;
-        if (n > ~std::size_t(0) / sizeof(T)) throw std::bad_alloc();
-        void* p = allocate_large(n * sizeof(T));
-        if (!p) throw std::bad_alloc();
-        data_.reset(static_cast<T*>(p));
+        if (n > 0) data_.reset(LargePageAllocator<T, alignof(T)>().allocate(n));
     }
 
     LargeArray(LargeArray&& o) noexcept

@@ -153,7 +153,7 @@ struct Slab {
     LargeArray<std::uint32_t> order;
     LargeArray<Shaded> colour;
 
-    /// Room for n samples, uninitialized (every slab of a level reuses it).
+    /// Room for n samples, uninitialized (every slab reuses it).
     explicit Slab(std::size_t n) : x(n), y(n), target(n), key(n), order(n), colour(n) {}
     /// Stores samples [first, last)'s colours in their cells and adds them to their pixel's sum
     /// (Batch::apply).
@@ -453,7 +453,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                         std::uint32_t(std::size_t(y) * std::size_t(W) + std::size_t(x)));
     constexpr std::size_t kChunk = 256; // pixels per parallel task
     double last_splits = 0.0;           // regions the last depth split (for the estimate)
-    // The slab buffers, reused by every slab of every depth (grown when a depth needs more):
+    // The slab buffers, reused by every slab of every depth (grown when a slab needs more):
     // memory touched once costs its page faults once.
     Slab slab(0);
     for (int d = 0; d < dmax; ++d) { // every level, so the preview sees each
@@ -584,8 +584,7 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                      regions > 0.0 ? splits / regions : 0.0);
             last_splits = splits;
         }
-        const auto shade_slab = [&](Slab& slab, std::size_t begin, std::size_t end,
-                                    std::size_t total) {
+        const auto shade_slab = [&](std::size_t begin, std::size_t end, std::size_t total) {
             std::vector<std::size_t> first(end - begin + 1, 0);
             for (std::size_t i = begin; i < end; ++i)
                 first[i - begin + 1] = first[i - begin] + count[i];
@@ -624,26 +623,16 @@ AdaptiveResult render_adaptive(const AdaptiveSettings& s, const ShadeSamples& sh
                                                  sum.data(), result.samples_in_pixel.data());
                               });
         };
-        // The level's slabs: runs of whole split pixels of at most kSlab samples (or one
-        // pixel), all in one allocation.
-        std::vector<std::size_t> slab_ends;
-        std::size_t largest = 0;
-        for (std::size_t slab_end = 0; slab_end < next.size();) {
-            std::size_t total = 0;
+        for (std::size_t slab_begin = 0; slab_begin < next.size();) {
+            std::size_t slab_end = slab_begin, total = 0;
             while (slab_end < next.size() && (total == 0 || total + count[slab_end] <= kSlab))
                 total += count[slab_end++];
-            slab_ends.push_back(slab_end);
-            largest = std::max(largest, total);
-        }
-        if (slab.x.size() < largest) {
-            slab = Slab(0); // the old buffers go first
-            slab = Slab(largest);
-        }
-        for (std::size_t k = 0, slab_begin = 0; k < slab_ends.size(); ++k) {
-            std::size_t total = 0;
-            for (std::size_t i = slab_begin; i < slab_ends[k]; ++i) total += count[i];
-            shade_slab(slab, slab_begin, slab_ends[k], total);
-            slab_begin = slab_ends[k];
+            if (slab.x.size() < total) {
+                slab = Slab(0); // the old buffers go first
+                slab = Slab(total);
+            }
+            shade_slab(slab_begin, slab_end, total);
+            slab_begin = slab_end;
         }
         if (keep)
             for (std::size_t i = 0; i < next.size(); ++i)
