@@ -29,6 +29,10 @@ if(PIPS_BUILD_TESTS)
   add_test(NAME bench_count_bad_rays COMMAND $<TARGET_FILE:pips_bench> --count twocards mirror)
   set_tests_properties(bench_count_bad_rays PROPERTIES
     PASS_REGULAR_EXPRESSION "rays must be camera or shadow, not 'mirror'" TIMEOUT 60)
+  # The SAH settings (--traversal-cost, --max-leaf-size): a bad value is one error, exit 2.
+  add_test(NAME bench_bad_leaf_size COMMAND $<TARGET_FILE:pips_bench> --max-leaf-size=256)
+  set_tests_properties(bench_bad_leaf_size PROPERTIES
+    PASS_REGULAR_EXPRESSION "--max-leaf-size=256: expected an integer from 1 to 255" TIMEOUT 60)
 endif()
 
 # Instruction counts of one trace pass with and without spatial splits (docs/bvh.md):

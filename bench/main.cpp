@@ -10,6 +10,7 @@
 //                        kernel and exits: instruction counts under callgrind
 //                        (bench/scene_bench.h, scripts/kernel_counts).
 
+#include <charconv>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -61,12 +62,24 @@ int main(int argc, char** argv) {
                 pips::bench::bvh_config().spatial_splits = a.ends_with("on");
                 continue;
             }
-            if (a.rfind("--traversal-cost=", 0) == 0) {
-                pips::bench::bvh_config().traversal_cost = std::stof(std::string(a.substr(17)));
-                continue;
-            }
-            if (a.rfind("--max-leaf-size=", 0) == 0) {
-                pips::bench::bvh_config().max_leaf_size = std::stoi(std::string(a.substr(16)));
+            // The SAH settings of every pips tree (bvh::Config): a cost above 0, 1 to 255 per leaf.
+            const bool cost = a.rfind("--traversal-cost=", 0) == 0;
+            if (cost || a.rfind("--max-leaf-size=", 0) == 0) {
+                const std::string_view v = a.substr(a.find('=') + 1);
+                float x = 0;
+                const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+                const bool ok =
+                    ec == std::errc() && end == v.data() + v.size() &&
+                    (cost ? x > 0.0f && x < 1e6f : x >= 1.0f && x <= 255.0f && x == float(int(x)));
+                if (!ok) {
+                    std::fprintf(stderr, "pips_bench: %s: expected %s\n", argv[i],
+                                 cost ? "a cost above 0" : "an integer from 1 to 255");
+                    return 2;
+                }
+                if (cost)
+                    pips::bench::bvh_config().traversal_cost = x;
+                else
+                    pips::bench::bvh_config().max_leaf_size = int(x);
                 continue;
             }
             if (a.rfind("--spatial-splits", 0) == 0) {
