@@ -47,6 +47,18 @@ struct Frustum {
         tmin = F(reduce_min(select(active, rays.tmin, pinf)));
     }
 
+    /// Widened to hold the rays of o too, whose octant is this one's (traverse_group.h).
+    void widen(const Frustum& o) {
+        for (int k = 0; k < 3; ++k) {
+            near_org[k] =
+                neg[k] ? min(near_org[k], o.near_org[k]) : max(near_org[k], o.near_org[k]);
+            far_org[k] = neg[k] ? max(far_org[k], o.far_org[k]) : min(far_org[k], o.far_org[k]);
+            rmin[k] = min(rmin[k], o.rmin[k]);
+            rmax[k] = max(rmax[k], o.rmax[k]);
+        }
+        tmin = min(tmin, o.tmin);
+    }
+
     /// Bit i set where child i may be hit by some ray before far_bound; `near` gets the bound on
     /// the entry distances, by which the children are visited.
     [[gnu::always_inline]] std::uint32_t hit_children(const WideNode& n, float far_bound,

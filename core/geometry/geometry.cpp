@@ -6,6 +6,7 @@
 
 #include "core/bvh/build.h"
 #include "core/bvh/depth_bound.h"
+#include "core/bvh/traverse_group.h"
 #include "core/bvh/traverse_packet.h"
 #include "core/bvh/traverse_single.h"
 #include "core/bvh/wide.h"
@@ -83,6 +84,26 @@ void traverse_packet(const Data& d, const RayK<K>& rays, const vbool<K>& active,
     };
     bvh::traverse_packet<K, kAny, kCount>(d.wide.data(), rays, active, tri.shared_origin, leaf,
                                           stats);
+}
+
+/// Coherent packets rays[0, n) of one octant from the root together (bvh::traverse_group):
+/// closest hits into hit[0, n), or (kAny) the occluded lanes into occluded[0, n).
+template <int K, bool kAny, bool kCount>
+void traverse_group(const Data& d, const RayK<K>* rays, vbool<K>* live, int n, HitK<K>* hit,
+                    vbool<K>* occluded, bvh::TraversalStats* stats) {
+    TriangleRay<K> tri[kGroup];
+    bool shared[kGroup];
+    for (int p = 0; p < n; ++p) {
+        tri[p] = TriangleRay<K>(rays[p]);
+        tri[p].use_uniform_permutation(live[p]);
+        shared[p] = tri[p].shared_origin;
+    }
+    auto leaf = [&](int p, std::uint32_t first, int count, std::uint32_t kind,
+                    const vbool<K>& lanes_live, vbool<K>& lanes, vfloat<K>& tmax) {
+        return leaf_packet<K, kAny>(d, first, count, PrimKind(kind), rays[p], tri[p], lanes_live,
+                                    lanes, tmax, hit[p], occluded[p]);
+    };
+    bvh::traverse_group<K, kGroup, kAny, kCount>(d.wide.data(), rays, live, n, shared, leaf, stats);
 }
 
 /// A coherent packet of shadow segments from the root, any hit, for Geometry::transmit: the
@@ -323,6 +344,82 @@ HitK<K> Geometry::intersect(const RayK<K>& rays, const vbool<K>& active,
     trace_packet<K, false>(*data_, rays, live, h, unused, stats);
     finish_packet<K>(*data_, h, float_mask(h.prim >= vint<K>(0)) & live);
     return h;
+}
+
+namespace {
+
+/// Geometry::intersect_group (kAny false: closest hits into hits) and occluded_group (kAny:
+/// the occluded lanes into occluded): the packets that share the first coherent packet's
+/// octant go together, the others on their own as the single-packet entry points trace them.
+template <bool kAny>
+void trace_group(const Data& d, const RayK<W>* rays, const vbool<W>* active, int n, HitK<W>* hits,
+                 vbool<W>* occluded, bvh::TraversalStats* stats) {
+    RayK<W> group[kGroup];
+    vbool<W> live[kGroup];
+    int index[kGroup], m = 0, octant = -1;
+    for (int p = 0; p < n; ++p) {
+        const vbool<W> l = active[p] & finite_rays<W>(rays[p]);
+        if constexpr (kAny)
+            occluded[p] = l & !l;
+        else
+            hits[p] = miss_hits<W>(select(l, rays[p].tmax, vfloat<W>(kInf)));
+        if (stats) stats->rays += std::uint64_t(count(l));
+        if (d.wide.empty() || none(l)) continue;
+        const std::uint32_t bits = movemask(l);
+        const auto neg = negative_lanes<W>(rays[p].dir, bits);
+        if (!one_octant(neg, bits)) {
+            if constexpr (kAny)
+                occluded[p] = occluded_singly<W>(d, rays[p], l, stats);
+            else
+                hits[p] = intersect_singly<W>(d, rays[p], l, hits[p], stats);
+            continue;
+        }
+        const int o = (neg[0] != 0) | (neg[1] != 0) << 1 | (neg[2] != 0) << 2;
+        if (octant < 0) octant = o;
+        if (o != octant) { // another octant than the group's: on its own
+            vbool<W> lanes = l & !l;
+            HitK<W> unused = miss_hits<W>(rays[p].tmax);
+            HitK<W>& h = kAny ? unused : hits[p];
+            trace_packet<W, kAny>(d, rays[p], l, h, kAny ? occluded[p] : lanes, stats);
+            if constexpr (!kAny) finish_packet<W>(d, h, float_mask(h.prim >= vint<W>(0)) & l);
+            continue;
+        }
+        group[m] = rays[p], live[m] = l, index[m] = p, ++m;
+    }
+    if (m == 0) return;
+    HitK<W> h[kGroup];
+    vbool<W> occ[kGroup];
+    for (int g = 0; g < m; ++g) {
+        occ[g] = live[g] & !live[g];
+        h[g] = kAny ? miss_hits<W>(group[g].tmax) : hits[index[g]];
+    }
+    // traverse_group takes the occluded lanes out of live: keep the traced lanes.
+    vbool<W> traced[kGroup];
+    for (int g = 0; g < m; ++g) traced[g] = live[g];
+    if (stats)
+        traverse_group<W, kAny, true>(d, group, live, m, h, occ, stats);
+    else
+        traverse_group<W, kAny, false>(d, group, live, m, h, occ, stats);
+    for (int g = 0; g < m; ++g) {
+        if constexpr (kAny) {
+            occluded[index[g]] = occ[g];
+        } else {
+            finish_packet<W>(d, h[g], float_mask(h[g].prim >= vint<W>(0)) & traced[g]);
+            hits[index[g]] = h[g];
+        }
+    }
+}
+
+} // namespace
+
+void Geometry::intersect_group(const RayK<W>* rays, const vbool<W>* active, int n, HitK<W>* hits,
+                               bvh::TraversalStats* stats) const {
+    trace_group<false>(*data_, rays, active, n, hits, nullptr, stats);
+}
+
+void Geometry::occluded_group(const RayK<W>* rays, const vbool<W>* active, int n,
+                              vbool<W>* occluded, bvh::TraversalStats* stats) const {
+    trace_group<true>(*data_, rays, active, n, nullptr, occluded, stats);
 }
 
 template <int K>

@@ -16,6 +16,9 @@
 
 namespace pips {
 
+/// Packets traced together by the whole-stream entry points (Geometry::intersect_group).
+inline constexpr int kGroup = 8;
+
 struct GeometryInput {
     std::vector<TriangleInput> triangles;
     std::vector<SphereInput> spheres;
@@ -66,10 +69,20 @@ public:
     vbool<K> occluded(const RayK<K>& rays, const vbool<K>& active,
                       bvh::TraversalStats* stats = nullptr) const;
 
-    /// Whole streams, packet by packet (rays that are padding stay misses); the results are
-    /// sized to rays.padded_size(). The rays of packets that straddle a sign change of a
-    /// direction component are traced regrouped by octant (each group padded to whole packets),
-    /// so that they stay coherent instead of going one ray at a time; the other packets in place.
+    /// Packets rays[0, n) of W rays (n <= kGroup), closest hits into hits[0, n): those that
+    /// share the first coherent packet's octant traced together (bvh::traverse_group: one
+    /// frustum and one child order for all of them), the others as intersect<W> traces them.
+    void intersect_group(const RayK<W>* rays, const vbool<W>* active, int n, HitK<W>* hits,
+                         bvh::TraversalStats* stats = nullptr) const;
+    /// The same for any hits: occluded[p] the lanes of packet p that hit something.
+    void occluded_group(const RayK<W>* rays, const vbool<W>* active, int n, vbool<W>* occluded,
+                        bvh::TraversalStats* stats = nullptr) const;
+
+    /// Whole streams, in runs of kGroup packets (intersect_group; rays that are padding stay
+    /// misses); the results are sized to rays.padded_size(). The rays of packets that straddle
+    /// a sign change of a direction component are traced regrouped by octant (each group padded
+    /// to whole packets), so that they stay coherent instead of going one ray at a time; the
+    /// other packets in place.
     void intersect(const RayStream& rays, HitStream& hits,
                    bvh::TraversalStats* stats = nullptr) const;
     void occluded(const RayStream& rays, std::vector<std::uint8_t>& occluded,

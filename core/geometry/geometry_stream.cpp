@@ -1,5 +1,6 @@
-// Geometry's whole-stream entry points: packet by packet, the rays of packets that mix octants
-// regrouped by octant (core/geometry/octants.h).
+// Geometry's whole-stream entry points: runs of kGroup packets traced together (intersect_group,
+// occluded_group), the rays of packets that mix octants regrouped by octant first
+// (core/geometry/octants.h).
 
 #include "core/geometry/geometry.h"
 #include "core/geometry/octants.h"
@@ -8,19 +9,51 @@ namespace pips {
 
 namespace {
 
-/// The packet of W rays at i, its lanes before `last`, closest hits into hits.
-void packet_hits(const Geometry& g, const RayStream& rays, std::size_t i, std::size_t last,
-                 HitStream& hits, bvh::TraversalStats* stats) {
-    hits.store(i, g.intersect<W>(rays.packet<W>(i),
-                                 rays.active<W>(i) & first_lanes<W>(int(last - i)), stats));
+/// The packets of W rays at [first, last) of a stream (first a multiple of W), their lanes
+/// before `last`, in runs of up to kGroup packets traced together, skipping the packets for
+/// which skip(i) holds; trace(rays, active, n, at) traces one run whose packets start at at[].
+template <class Skip, class Trace>
+void in_groups(const RayStream& rays, std::size_t first, std::size_t last, Skip&& skip,
+               Trace&& trace) {
+    RayK<W> group[kGroup];
+    vbool<W> active[kGroup];
+    std::size_t at[kGroup];
+    int n = 0;
+    for (std::size_t i = first; i < std::min(last, rays.size()); i += W) {
+        if (skip(i)) continue;
+        group[n] = rays.packet<W>(i);
+        active[n] = rays.active<W>(i) & first_lanes<W>(int(last - i));
+        at[n++] = i;
+        if (n == kGroup) trace(group, active, n, at), n = 0;
+    }
+    if (n) trace(group, active, n, at);
 }
 
-/// The same for any hits, one byte per ray into out.
-void packet_occluded(const Geometry& g, const RayStream& rays, std::size_t i, std::size_t last,
-                     std::vector<std::uint8_t>& out, bvh::TraversalStats* stats) {
-    const vbool<W> active = rays.active<W>(i) & first_lanes<W>(int(last - i));
-    const std::uint32_t bits = movemask(g.occluded<W>(rays.packet<W>(i), active, stats));
-    for (int l = 0; l < W; ++l) out[i + std::size_t(l)] = (bits >> l) & 1u;
+void hits_in_groups(const Geometry& g, const RayStream& rays, std::size_t first, std::size_t last,
+                    HitStream& hits, bvh::TraversalStats* stats,
+                    const std::vector<std::uint8_t>* skip) {
+    in_groups(
+        rays, first, last, [&](std::size_t i) { return skip && (*skip)[i / W]; },
+        [&](const RayK<W>* group, const vbool<W>* active, int n, const std::size_t* at) {
+            HitK<W> out[kGroup];
+            g.intersect_group(group, active, n, out, stats);
+            for (int p = 0; p < n; ++p) hits.store(at[p], out[p]);
+        });
+}
+
+void occluded_in_groups(const Geometry& g, const RayStream& rays, std::size_t first,
+                        std::size_t last, std::vector<std::uint8_t>& out,
+                        bvh::TraversalStats* stats, const std::vector<std::uint8_t>* skip) {
+    in_groups(
+        rays, first, last, [&](std::size_t i) { return skip && (*skip)[i / W]; },
+        [&](const RayK<W>* group, const vbool<W>* active, int n, const std::size_t* at) {
+            vbool<W> occluded[kGroup];
+            g.occluded_group(group, active, n, occluded, stats);
+            for (int p = 0; p < n; ++p) {
+                const std::uint32_t bits = movemask(occluded[p]);
+                for (int l = 0; l < W; ++l) out[at[p] + std::size_t(l)] = (bits >> l) & 1u;
+            }
+        });
 }
 
 } // namespace
@@ -30,8 +63,7 @@ void Geometry::intersect(const RayStream& rays, HitStream& hits, bvh::TraversalS
     thread_local OctantBins bins;
     thread_local HitStream binned;
     if (!bins.bin(rays)) return intersect(rays, 0, rays.size(), hits, stats);
-    for (std::size_t i = 0; i < rays.size(); i += W)
-        if (!bins.mixed[i / W]) packet_hits(*this, rays, i, rays.size(), hits, stats);
+    hits_in_groups(*this, rays, 0, rays.size(), hits, stats, &bins.mixed);
     binned.resize(bins.rays.padded_size());
     intersect(bins.rays, 0, bins.rays.size(), binned, stats);
     for (std::size_t j = 0; j < bins.source.size(); ++j) {
@@ -49,8 +81,7 @@ void Geometry::occluded(const RayStream& rays, std::vector<std::uint8_t>& out,
     thread_local OctantBins bins;
     thread_local std::vector<std::uint8_t> binned;
     if (!bins.bin(rays)) return occluded(rays, 0, rays.size(), out, stats);
-    for (std::size_t i = 0; i < rays.size(); i += W)
-        if (!bins.mixed[i / W]) packet_occluded(*this, rays, i, rays.size(), out, stats);
+    occluded_in_groups(*this, rays, 0, rays.size(), out, stats, &bins.mixed);
     binned.assign(bins.rays.padded_size(), 0);
     occluded(bins.rays, 0, bins.rays.size(), binned, stats);
     for (std::size_t j = 0; j < bins.source.size(); ++j)
@@ -59,14 +90,12 @@ void Geometry::occluded(const RayStream& rays, std::vector<std::uint8_t>& out,
 
 void Geometry::intersect(const RayStream& rays, std::size_t first, std::size_t last,
                          HitStream& hits, bvh::TraversalStats* stats) const {
-    for (std::size_t i = first; i < std::min(last, rays.size()); i += W)
-        packet_hits(*this, rays, i, last, hits, stats);
+    hits_in_groups(*this, rays, first, last, hits, stats, nullptr);
 }
 
 void Geometry::occluded(const RayStream& rays, std::size_t first, std::size_t last,
                         std::vector<std::uint8_t>& out, bvh::TraversalStats* stats) const {
-    for (std::size_t i = first; i < std::min(last, rays.size()); i += W)
-        packet_occluded(*this, rays, i, last, out, stats);
+    occluded_in_groups(*this, rays, first, last, out, stats, nullptr);
 }
 
 } // namespace pips
