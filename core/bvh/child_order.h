@@ -66,4 +66,15 @@ template <class Entry, class Make>
     cur = make(last);
 }
 
+/// The packet kernels' step into a node's hit children: nearest first for closest hits, in slot
+/// order for any hits.
+template <bool kAny, class Entry, class Make>
+[[gnu::always_inline]] inline void take_children(std::uint32_t bits, Entry& cur, Entry* stack,
+                                                 int& sp, Make&& make) {
+    if constexpr (kAny)
+        take_in_slot_order(bits, cur, stack, sp, make);
+    else
+        take_nearest(bits, cur, stack, sp, make);
+}
+
 } // namespace pips::bvh

@@ -41,14 +41,15 @@ traverse_group(const WideNode* nodes, const RayK<K>* rays, vbool<K>* active, int
     Frustum frustum(rays[0], rdir[0], active[0], shared_origin[0]);
     for (int p = 1; p < n; ++p)
         frustum.widen(Frustum(rays[p], rdir[p], active[p], shared_origin[p]));
-    // The packets with active lanes, and the bound of their closest hits so far.
+    // The packets with active lanes; each packet's bound of its closest hits so far, and the
+    // group's (the largest).
     std::uint32_t running = (1u << n) - 1u;
+    float far[P];
+    for (int p = 0; p < n; ++p) far[p] = reduce_max(select(active[p], tmax[p], ninf));
     const auto bound = [&] {
         float b = -kInf;
-        for (std::uint32_t bits = running; bits; bits &= bits - 1) {
-            const int p = std::countr_zero(bits);
-            b = std::max(b, reduce_max(select(active[p], tmax[p], ninf)));
-        }
+        for (std::uint32_t bits = running; bits; bits &= bits - 1)
+            b = std::max(b, far[std::countr_zero(bits)]);
         return b;
     };
     float far_bound = bound();
@@ -98,10 +99,12 @@ traverse_group(const WideNode* nodes, const RayK<K>* rays, vbool<K>* active, int
                     }
                     if (leaf(p, e.child, count, (e.meta >> 8) & 0xffu, live[p], active[p],
                              tmax[p])) {
-                        if constexpr (kAny)
+                        if constexpr (kAny) {
                             running &= ~(1u << p); // no lane of p left
-                        else
+                        } else {
+                            far[p] = reduce_max(select(active[p], tmax[p], ninf));
                             shrank = true;
+                        }
                     }
                 }
                 if constexpr (kAny) {
@@ -128,10 +131,7 @@ traverse_group(const WideNode* nodes, const RayK<K>* rays, vbool<K>* active, int
                         return Entry{node.child[c], node.meta[c], dist[c], boxes + std::uint32_t(c),
                                      reached};
                     };
-                    if constexpr (kAny)
-                        take_in_slot_order(bits, e, stack, sp, make);
-                    else
-                        take_nearest(bits, e, stack, sp, make);
+                    take_children<kAny>(bits, e, stack, sp, make);
                     continue;
                 }
             }

@@ -101,10 +101,7 @@ template <int K, bool kAny, bool kCount, class LeafFn>
                     const auto make = [&](int c) {
                         return Entry{n.child[c], n.meta[c], dist[c], boxes + std::uint32_t(c)};
                     };
-                    if constexpr (kAny)
-                        take_in_slot_order(bits, e, stack, sp, make);
-                    else
-                        take_nearest(bits, e, stack, sp, make);
+                    take_children<kAny>(bits, e, stack, sp, make);
                     continue;
                 }
             }

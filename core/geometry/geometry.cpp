@@ -350,62 +350,49 @@ namespace {
 
 /// Geometry::intersect_group (kAny false: closest hits into hits) and occluded_group (kAny:
 /// the occluded lanes into occluded): the packets that share the first coherent packet's
-/// octant go together, the others on their own as the single-packet entry points trace them.
+/// octant go together; the others, and packets that mix octants, through g's single-packet
+/// entry points.
 template <bool kAny>
-void trace_group(const Data& d, const RayK<W>* rays, const vbool<W>* active, int n, HitK<W>* hits,
-                 vbool<W>* occluded, bvh::TraversalStats* stats) {
+void trace_group(const Geometry& g, const Data& d, const RayK<W>* rays, const vbool<W>* active,
+                 int n, HitK<W>* hits, vbool<W>* occluded, bvh::TraversalStats* stats) {
     RayK<W> group[kGroup];
-    vbool<W> live[kGroup];
+    vbool<W> live[kGroup], occ[kGroup];
+    HitK<W> h[kGroup];
     int index[kGroup], m = 0, octant = -1;
     for (int p = 0; p < n; ++p) {
         const vbool<W> l = active[p] & finite_rays<W>(rays[p]);
-        if constexpr (kAny)
-            occluded[p] = l & !l;
-        else
-            hits[p] = miss_hits<W>(select(l, rays[p].tmax, vfloat<W>(kInf)));
-        if (stats) stats->rays += std::uint64_t(count(l));
-        if (d.wide.empty() || none(l)) continue;
-        const std::uint32_t bits = movemask(l);
-        const auto neg = negative_lanes<W>(rays[p].dir, bits);
-        if (!one_octant(neg, bits)) {
-            if constexpr (kAny)
-                occluded[p] = occluded_singly<W>(d, rays[p], l, stats);
-            else
-                hits[p] = intersect_singly<W>(d, rays[p], l, hits[p], stats);
-            continue;
+        int o = -1;
+        if (!d.wide.empty() && any(l)) {
+            const std::uint32_t bits = movemask(l);
+            const auto neg = negative_lanes<W>(rays[p].dir, bits);
+            if (one_octant(neg, bits)) o = (neg[0] != 0) | (neg[1] != 0) << 1 | (neg[2] != 0) << 2;
         }
-        const int o = (neg[0] != 0) | (neg[1] != 0) << 1 | (neg[2] != 0) << 2;
         if (octant < 0) octant = o;
-        if (o != octant) { // another octant than the group's: on its own
-            vbool<W> lanes = l & !l;
-            HitK<W> unused = miss_hits<W>(rays[p].tmax);
-            HitK<W>& h = kAny ? unused : hits[p];
-            trace_packet<W, kAny>(d, rays[p], l, h, kAny ? occluded[p] : lanes, stats);
-            if constexpr (!kAny) finish_packet<W>(d, h, float_mask(h.prim >= vint<W>(0)) & l);
+        if (o < 0 || o != octant) { // nothing to trace, mixed octants or not the group's octant
+            if constexpr (kAny)
+                occluded[p] = g.occluded<W>(rays[p], active[p], stats);
+            else
+                hits[p] = g.intersect<W>(rays[p], active[p], stats);
             continue;
         }
-        group[m] = rays[p], live[m] = l, index[m] = p, ++m;
+        if (stats) stats->rays += std::uint64_t(count(l));
+        group[m] = rays[p], live[m] = l, index[m] = p;
+        occ[m] = l & !l;
+        h[m] = miss_hits<W>(select(l, rays[p].tmax, vfloat<W>(kInf)));
+        ++m;
     }
     if (m == 0) return;
-    HitK<W> h[kGroup];
-    vbool<W> occ[kGroup];
-    for (int g = 0; g < m; ++g) {
-        occ[g] = live[g] & !live[g];
-        h[g] = kAny ? miss_hits<W>(group[g].tmax) : hits[index[g]];
-    }
-    // traverse_group takes the occluded lanes out of live: keep the traced lanes.
-    vbool<W> traced[kGroup];
-    for (int g = 0; g < m; ++g) traced[g] = live[g];
     if (stats)
         traverse_group<W, kAny, true>(d, group, live, m, h, occ, stats);
     else
         traverse_group<W, kAny, false>(d, group, live, m, h, occ, stats);
-    for (int g = 0; g < m; ++g) {
+    for (int k = 0; k < m; ++k) {
         if constexpr (kAny) {
-            occluded[index[g]] = occ[g];
+            occluded[index[k]] = occ[k];
         } else {
-            finish_packet<W>(d, h[g], float_mask(h[g].prim >= vint<W>(0)) & traced[g]);
-            hits[index[g]] = h[g];
+            // Closest hits leave live as it was: the lanes traced.
+            finish_packet<W>(d, h[k], float_mask(h[k].prim >= vint<W>(0)) & live[k]);
+            hits[index[k]] = h[k];
         }
     }
 }
@@ -414,12 +401,12 @@ void trace_group(const Data& d, const RayK<W>* rays, const vbool<W>* active, int
 
 void Geometry::intersect_group(const RayK<W>* rays, const vbool<W>* active, int n, HitK<W>* hits,
                                bvh::TraversalStats* stats) const {
-    trace_group<false>(*data_, rays, active, n, hits, nullptr, stats);
+    trace_group<false>(*this, *data_, rays, active, n, hits, nullptr, stats);
 }
 
 void Geometry::occluded_group(const RayK<W>* rays, const vbool<W>* active, int n,
                               vbool<W>* occluded, bvh::TraversalStats* stats) const {
-    trace_group<true>(*data_, rays, active, n, nullptr, occluded, stats);
+    trace_group<true>(*this, *data_, rays, active, n, nullptr, occluded, stats);
 }
 
 template <int K>
